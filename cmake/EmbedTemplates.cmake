@@ -1,0 +1,12 @@
+# The CLI is self-contained: file skeletons in templates/ are compiled into it as string literals.
+function(maggi_embed_templates out_cpp)
+  set(body "// Generated from templates/ by cmake/EmbedTemplates.cmake. Do not edit.\n#include \"emit/templates.hpp\"\n#include <map>\n#include <string>\nnamespace maggi::templates {\nconst std::map<std::string, std::string>& all() {\n  static const std::map<std::string, std::string> t = {\n")
+  foreach(f ${ARGN})
+    file(READ ${f} content)
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${f})
+    get_filename_component(name ${f} NAME)
+    string(APPEND body "    {\"${name}\", R\"__maggi__(${content})__maggi__\"},\n")
+  endforeach()
+  string(APPEND body "  };\n  return t;\n}\n}  // namespace maggi::templates\n")
+  file(GENERATE OUTPUT ${out_cpp} CONTENT "${body}")
+endfunction()

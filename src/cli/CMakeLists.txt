@@ -1,0 +1,7 @@
+add_executable(maggi-gen main.cpp)
+target_link_libraries(maggi-gen PRIVATE maggi_core CLI11::CLI11)
+if(TARGET maggi_run)
+  target_link_libraries(maggi-gen PRIVATE maggi_run)
+  target_compile_definitions(maggi-gen PRIVATE MAGGI_HAVE_RUN=1)
+endif()
+maggi_warnings(maggi-gen)

@@ -1,0 +1,46 @@
+// maggi-gen: options -> driver; diagnostics -> stderr; outcome -> exit code. No logic here.
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+
+#include "driver/pipeline.hpp"
+#ifdef MAGGI_HAVE_RUN  // set by CMake when the runtime (src/run) is built
+#include "run/commands.hpp"
+#endif
+
+int main(int argc, char** argv) {
+#ifdef MAGGI_HAVE_RUN
+  if (argc > 1 && std::string(argv[1]) == "simulate") return maggi::run::simulate_main(argc - 1, argv + 1);
+  if (argc > 1 && std::string(argv[1]) == "work-precision") return maggi::run::work_precision_main(argc - 1, argv + 1);
+#endif
+  CLI::App app{
+      "maggi-gen: Maggi's equations of motion and constraint reactions from a model file.\n"
+      "Derives E_i(T), the completed constraint matrix a and its inverse, Maggi's reaction-free\n"
+      "equations (35b) and the reactions (50), and emits a self-contained C++ header.\n"
+      "Subcommands (when built with the runtime): simulate SCENE.yaml, work-precision SCENE.yaml.",
+      "maggi-gen"};
+  maggi::Options opt;
+  std::string stop;
+  app.add_option("model", opt.model, "model file (YAML; see README 'Model file format')")->required();
+  app.add_option("-o,--output", opt.output,
+                 "write the C++ header here (atomically: nothing is created or truncated on error)");
+  app.add_flag("--latex", opt.latex, "print E_i(T), a, A, the Maggi and reaction equations as LaTeX");
+  app.add_flag("--latex-doc", opt.latex_doc, "print a standalone LaTeX document (compiles with pdflatex)");
+  app.add_option("--stop-after", stop, "stop after a stage and print what it produced")
+      ->check(CLI::IsMember({"parse", "derive", "optimize", "emit"}));
+  app.add_option("--stats", opt.stats, "write timings, operation counts and peak memory as JSON here");
+  app.add_flag("-q,--quiet", opt.quiet, "no summary on stdout");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : maggi::kUsageError;
+  }
+  if (stop == "parse") opt.stop_after = maggi::Stage::parse;
+  if (stop == "derive") opt.stop_after = maggi::Stage::derive;
+  if (stop == "optimize") opt.stop_after = maggi::Stage::optimize;
+  if (stop == "emit") opt.stop_after = maggi::Stage::emit;
+  maggi::Diagnostics diags;
+  int code = maggi::run_pipeline(opt, std::cout, diags);
+  std::cerr << maggi::format(diags);
+  return code;
+}

@@ -1,0 +1,99 @@
+#include <stdexcept>
+
+#include "derive/derive.hpp"
+#include "derive/detail/calculus.hpp"
+
+namespace maggi {
+namespace detail {
+
+using namespace GiNaC;
+
+ex DirectionalDerivative::operator()(const ex& e) {
+  if (is_a<numeric>(e) || is_a<constant>(e)) return 0;
+  if (is_a<symbol>(e)) {
+    auto it = tangent_.find(e);
+    return it == tangent_.end() ? ex(0) : it->second;
+  }
+  if (auto it = memo_.find(e); it != memo_.end()) return it->second;
+  ex r = 0;
+  if (is_a<add>(e)) {
+    exvector terms;
+    for (size_t i = 0; i < e.nops(); ++i) {
+      ex d = (*this)(e.op(i));
+      if (!d.is_zero()) terms.push_back(d);
+    }
+    r = add(terms);
+  } else if (is_a<mul>(e)) {
+    exvector terms;
+    for (size_t i = 0; i < e.nops(); ++i) {
+      ex d = (*this)(e.op(i));
+      if (d.is_zero()) continue;
+      exvector factors{d};
+      for (size_t j = 0; j < e.nops(); ++j)
+        if (j != i) factors.push_back(e.op(j));
+      terms.push_back(mul(factors));
+    }
+    r = add(terms);
+  } else if (is_a<power>(e)) {
+    const ex &b = e.op(0), &x = e.op(1);
+    ex db = (*this)(b), dx = (*this)(x);
+    if (!db.is_zero()) r += x * pow(b, x - 1) * db;
+    if (!dx.is_zero()) r += e * log(b) * dx;
+  } else if (is_a<function>(e)) {
+    if (e.nops() != 1) throw std::runtime_error("directional derivative: only one-argument functions are supported");
+    ex darg = (*this)(e.op(0));
+    if (!darg.is_zero()) {
+      symbol s;
+      ex fs = function(ex_to<function>(e).get_serial(), s);
+      r = fs.diff(s).subs(s == e.op(0)) * darg;
+    }
+  } else {
+    throw std::runtime_error("directional derivative: unsupported expression node");
+  }
+  memo_.emplace(e, r);
+  return r;
+}
+
+bool free_of(const ex& e, const lst& vars) {
+  for (const auto& v : vars)
+    if (e.has(v)) return false;
+  return true;
+}
+
+double evaluate(const ex& e, const exmap& values) {
+  ex v = evalf(e.subs(values));
+  if (!is_a<numeric>(v) || !ex_to<numeric>(v).is_real())
+    throw std::runtime_error("expression does not evaluate to a real number");
+  return ex_to<numeric>(v).to_double();
+}
+
+}  // namespace detail
+
+using namespace GiNaC;
+
+ex directional_derivative(const ex& e, const exmap& tangent) { return detail::DirectionalDerivative(tangent)(e); }
+
+ex inline_steps(const ex& e, const std::vector<Assignment>& steps) {
+  ex r = e;
+  for (auto it = steps.rbegin(); it != steps.rend(); ++it)
+    if (r.has(it->lhs)) r = r.subs(it->lhs == it->rhs);
+  return r;
+}
+
+namespace {
+ex trig_poly(const ex& e) {
+  ex x = e.expand();
+  // cos(u)^2 -> 1 - sin(u)^2, algebraically (cos^3 = cos * cos^2 as well).
+  x = x.subs(pow(cos(wild(0)), 2) == 1 - pow(sin(wild(0)), 2), subs_options::algebraic).expand();
+  return x;
+}
+}  // namespace
+
+ex trig_normalize(const ex& e) {
+  ex nd = normal(e).numer_denom();
+  ex n = trig_poly(nd.op(0)), d = trig_poly(nd.op(1));
+  if (d.is_equal(1)) return n;
+  return normal(n / d);
+}
+
+}  // namespace maggi

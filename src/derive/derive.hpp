@@ -1,0 +1,81 @@
+// Stage 2: ModelSpec -> MaggiSystem. Forms E_i(T) (Eq. 11), the completed constraint matrix a and
+// its inverse A (Eqs. 19-21), Maggi's reaction-free equations (35b) as Mbar(q,t) wdot = f(q,w,t) and
+// the reactions lambda_k = I_k - Theta_k (Eq. 50). Constraints are enforced only after all
+// differentiations (the paper's remark 3): E_i is formed with q, q', q'' independent, and the
+// kinematics q' = A w + A_{n+1} (Eq. 20) enter only through the named intermediate quantities of `steps`.
+#pragma once
+#include <ginac/ginac.h>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "diag/diagnostics.hpp"
+#include "parse/model_spec.hpp"
+
+namespace maggi {
+
+// One named intermediate quantity: `lhs = rhs`, rhs in model symbols and earlier lhs.
+struct Assignment {
+  GiNaC::symbol lhs;
+  GiNaC::ex rhs;
+};
+
+// Where an emitted expression divides by something that can vanish (a pivot of the solve of a).
+struct SingularSet {
+  std::string what;     // e.g. "pivot of the dependent velocity y'"
+  GiNaC::ex expression;  // vanishes on the singular set
+};
+
+struct MaggiSystem {
+  std::string name;
+  int n = 0, m = 0, k = 0;  // coordinates, constraints, independent speeds (k = n - m)
+  GiNaC::symbol t;
+  std::vector<GiNaC::symbol> q, qd, qdd;  // (n)
+  std::vector<GiNaC::symbol> w;           // (k) independent speeds: quasi-velocities or q' of the Hadamard form
+  std::vector<GiNaC::symbol> wd;          // (k) their time derivatives
+  std::vector<std::string> speed_names;   // (k)
+  bool hadamard = false;                  // Completion::dependent (Eqs. 36-43)
+  std::vector<int> dependent;             // Hadamard: dependent coordinate indices
+
+  GiNaC::ex T;
+  std::vector<GiNaC::ex> E;   // (n) E_i(T) in q, q', q'', t (Eq. 11)
+  std::vector<GiNaC::ex> Q;   // (n) impressed generalized forces (Eq. 12)
+  GiNaC::matrix a;            // (n x n) rows 1..m the constraints, m+1..n the completion (Eq. 19)
+  std::vector<GiNaC::ex> a_t; // (n) a^k_{n+1}
+  GiNaC::matrix A;            // (n x n) a^{-1} in closed form (Eq. 21); empty when not formed
+  bool A_closed_form = false;
+
+  // The kernel ingredients: steps define q' (Eq. 20) and the quantities below in order.
+  std::vector<Assignment> steps;
+  GiNaC::exmap qd_alias;             // q' symbols bound to a speed or a number instead of a step
+  GiNaC::matrix Mbar;                // (k x k)  Sum_ij A^i_a M_ij A^j_b
+  std::vector<GiNaC::ex> f;          // (k)      Maggi (35b): Mbar wdot = f
+  std::vector<GiNaC::ex> lambda0;    // (m)      Eq. (50) at wdot = 0
+  GiNaC::matrix lambda_w;            // (m x k)  lambda = lambda0 + lambda_w wdot
+  std::vector<GiNaC::ex> residual;   // (m)      a^k q' + a^k_{n+1}, in q' symbols
+  std::string strategy;              // how a is solved; stated in the emitted header
+  std::vector<SingularSet> singular;
+
+  // Closed forms for display and tests: everything in q, w, wdot, t (steps substituted), with
+  // sin^2 + cos^2 = 1 applied. Empty when the model is too large for closed forms to be useful.
+  std::vector<GiNaC::ex> qd_closed;        // (n) Eq. (20)
+  std::vector<GiNaC::ex> maggi_closed;     // (k) I_k - Theta_k = 0, k = m+1..n (Eq. 35b)
+  std::vector<GiNaC::ex> reaction_closed;  // (m) lambda_k = I_k - Theta_k (Eq. 50)
+  std::vector<GiNaC::ex> I_closed;         // (n) I_k = Sum_i A^i_k E_i (Eq. 33), in q, q'', ... (before kinematics)
+};
+
+std::optional<MaggiSystem> derive(const ModelSpec& spec, Diagnostics& diags);
+
+// Substitute the steps back (last to first) so e is in model symbols only.
+GiNaC::ex inline_steps(const GiNaC::ex& e, const std::vector<Assignment>& steps);
+
+// Polynomial normal form in sin/cos with cos(u)^2 -> 1 - sin(u)^2 applied: used where the model
+// makes a quantity exact (det a = 1 for the sled) and for closed forms.
+GiNaC::ex trig_normalize(const GiNaC::ex& e);
+
+// Forward-mode directional derivative: Sum_s d e/d s * tangent[s], structure-preserving
+// (shared sub-expressions are differentiated once).
+GiNaC::ex directional_derivative(const GiNaC::ex& e, const GiNaC::exmap& tangent);
+
+}  // namespace maggi

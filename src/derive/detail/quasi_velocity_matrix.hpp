@@ -1,0 +1,23 @@
+#pragma once
+#include <optional>
+
+#include "derive/detail/steps.hpp"
+
+namespace maggi::detail {
+
+// The completed matrix a of Eq. (19), constraint rows first; in the Hadamard form the rows of
+// Eq. (40). Reports non-linear rows, rank-deficient constraints and singular completions.
+struct QuasiVelocityMatrix {
+  GiNaC::matrix a;
+  std::vector<GiNaC::ex> a_t;
+  std::vector<GiNaC::symbol> w;
+  std::vector<std::string> speed_names;
+  bool hadamard = false;
+  std::vector<int> dependent;
+  std::vector<SingularSet> singular;
+};
+
+std::optional<QuasiVelocityMatrix> quasi_velocity_matrix(const ModelSpec& spec, const Symbols& s,
+                                                         const std::vector<GiNaC::ex>& point_syms, Diagnostics& d);
+
+}  // namespace maggi::detail

@@ -1,0 +1,224 @@
+#include <fmt/format.h>
+
+#include "derive/derive.hpp"
+#include "derive/detail/block_solve.hpp"
+#include "derive/detail/calculus.hpp"
+#include "derive/detail/quasi_velocity_matrix.hpp"
+#include "derive/detail/steps.hpp"
+
+namespace maggi {
+
+using namespace GiNaC;
+using detail::DirectionalDerivative;
+
+namespace {
+
+// Closed forms (inlined steps, trig-normalized) are for display and the symbolic tests; past this
+// size they would be the swollen trees the kernel avoids, so they are not formed.
+constexpr int kClosedFormMaxN = 6;
+
+class StepBuilder {
+ public:
+  explicit StepBuilder(std::vector<Assignment>& steps) : steps_(steps) {}
+  // A named intermediate; trivial right-hand sides (a symbol, a number) are propagated instead.
+  ex define(const std::string& name, const ex& rhs) {
+    ex r = rhs.subs(alias_);
+    if (is_a<symbol>(r) || is_a<numeric>(r) || is_a<constant>(r)) return r;
+    if (is_a<mul>(r) && r.nops() == 2 && is_a<numeric>(r.op(1)) && is_a<symbol>(r.op(0))) return r;
+    symbol s(fmt::format("{}{}_", name, counter_++));
+    steps_.push_back({s, r});
+    return s;
+  }
+  // Bind an existing symbol (q'_i) to a value.
+  void bind(const symbol& s, const ex& rhs) {
+    ex r = rhs.subs(alias_);
+    if (is_a<symbol>(r) || is_a<numeric>(r)) {
+      alias_[s] = r;
+      return;
+    }
+    steps_.push_back({s, r});
+  }
+  const exmap& alias() const { return alias_; }
+
+ private:
+  std::vector<Assignment>& steps_;
+  exmap alias_;
+  int counter_ = 0;
+};
+
+}  // namespace
+
+std::optional<MaggiSystem> derive(const ModelSpec& spec, Diagnostics& d) {
+  MaggiSystem S;
+  S.name = spec.name;
+  S.n = spec.n();
+  S.m = spec.m();
+  S.k = S.n - S.m;
+  S.t = spec.t;
+  if (S.m >= S.n) {
+    d.error(spec.constraints.empty() ? SourceLoc{spec.file, 1, 1} : spec.constraints.back().expr.loc,
+            fmt::format("{} constraints on {} coordinates leave no motion", S.m, S.n),
+            "a system needs fewer constraints than coordinates (m < n)");
+    return std::nullopt;
+  }
+  detail::Symbols sy;
+  sy.n = S.n;
+  sy.t = S.t;
+  for (const auto& c : spec.coordinates) {
+    S.q.push_back(c.q);
+    S.qd.push_back(c.qd);
+    S.qdd.push_back(c.qdd);
+  }
+  sy.q = S.q;
+  sy.qd = S.qd;
+  sy.qdd = S.qdd;
+  std::vector<ex> point_syms{S.t};
+  for (const auto& q : S.q) point_syms.push_back(q);
+  for (const auto& p : spec.parameters) point_syms.push_back(p.sym);
+  for (const auto& u : spec.inputs) point_syms.push_back(u.sym);
+
+  // Eq. (11)
+  S.T = spec.kinetic_energy.value;
+  std::vector<ex> p;
+  try {
+    S.E = detail::euler_lagrange(S.T, sy, &p);
+  } catch (const std::exception& e) {
+    d.error(spec.kinetic_energy.loc, std::string("cannot differentiate the kinetic energy: ") + e.what());
+    return std::nullopt;
+  }
+  for (const auto& f : spec.generalized_forces) S.Q.push_back(f.value);
+
+  // Eq. (19)
+  auto qv = detail::quasi_velocity_matrix(spec, sy, point_syms, d);
+  if (!qv) return std::nullopt;
+  S.a = qv->a;
+  S.a_t = qv->a_t;
+  S.w = qv->w;
+  S.speed_names = qv->speed_names;
+  S.hadamard = qv->hadamard;
+  S.dependent = qv->dependent;
+  S.singular = qv->singular;
+  for (const auto& name : S.speed_names) S.wd.push_back(symbol(name + "_dot_"));
+
+  StepBuilder sb(S.steps);
+  auto define = [&](const std::string& name, const ex& rhs) { return sb.define(name, rhs); };
+  auto plan_res = detail::plan_blocks(S.a, define);
+  if (!plan_res.plan) {
+    int row = plan_res.bad_rows.empty() ? 0 : plan_res.bad_rows.front();
+    SourceLoc l = row < S.m ? spec.constraints[row].expr.loc : spec.completion_loc;
+    if (plan_res.failure == detail::PlanFailure::block_too_large) {
+      d.error(l, fmt::format("a has a coupled block of {} rows; closed-form block inverses stop at {}",
+                             plan_res.bad_rows.size(), detail::kMaxClosedFormBlock),
+              "choose quasi-velocities that decouple (e.g. one per coordinate where possible)");
+    } else {
+      d.error(l, "the completed constraint matrix a is singular",
+              "the constraints and quasi-velocities must together determine every q' (Eq. 19)");
+    }
+    return std::nullopt;
+  }
+  const auto& plan = *plan_res.plan;
+  S.strategy = detail::describe(plan);
+  for (size_t b = 0; b < plan.det.size(); ++b) {
+    if (is_a<numeric>(plan.det[b])) continue;
+    std::string cols;
+    for (int c : plan.cols[b]) cols += (cols.empty() ? "" : ", ") + spec.coordinates[c].name + "'";
+    if (!S.hadamard) S.singular.push_back({fmt::format("pivot determinant of a for {}", cols), plan.det[b]});
+  }
+
+  const int n = S.n, m = S.m, k = S.k;
+  // Eq. (20): q' = A w + A_{n+1}, with A's columns from forward substitution.
+  std::vector<std::vector<ex>> Acol(k);
+  for (int b = 0; b < k; ++b) {
+    std::vector<ex> e(n, 0);
+    e[m + b] = 1;
+    Acol[b] = detail::solve(S.a, plan, e, fmt::format("A_{}_", b), define);
+  }
+  std::vector<ex> minus_at(n);
+  for (int i = 0; i < n; ++i) minus_at[i] = -S.a_t[i];
+  std::vector<ex> An1 = detail::solve(S.a, plan, minus_at, "A_t_", define);
+  for (int i = 0; i < n; ++i) {
+    ex v = An1[i];
+    for (int b = 0; b < k; ++b) v += Acol[b][i] * S.w[b];
+    sb.bind(S.qd[i], v);
+  }
+  // q'' = A (omega' - d/dt(a) q' - d/dt(a_{n+1})), the constraint rows differentiated once more
+  // and only then enforced (remark 3); c is q'' at wdot = 0.
+  exmap dq_tangent;
+  for (int i = 0; i < n; ++i) dq_tangent[S.q[i]] = S.qd[i];
+  dq_tangent[S.t] = 1;
+  DirectionalDerivative ddt_rows(dq_tangent);
+  std::vector<ex> gamma(n);
+  for (int r = 0; r < n; ++r) {
+    ex row = S.a_t[r];
+    for (int i = 0; i < n; ++i) row += S.a(r, i) * S.qd[i];
+    gamma[r] = -ddt_rows(row);
+  }
+  std::vector<ex> c = detail::solve(S.a, plan, gamma, "c_", define);
+
+  // E - Q at q'' = c, and M A_b as the derivative of the momenta along A_b.
+  exmap qdd_to_c;
+  for (int i = 0; i < n; ++i) qdd_to_c[S.qdd[i]] = c[i];
+  std::vector<ex> r(n);
+  for (int i = 0; i < n; ++i) r[i] = define("r_", S.E[i].subs(qdd_to_c) - S.Q[i]);
+  std::vector<std::vector<ex>> y(k);
+  for (int b = 0; b < k; ++b) {
+    exmap tangent;
+    for (int i = 0; i < n; ++i) tangent[S.qd[i]] = Acol[b][i];
+    DirectionalDerivative along(tangent);
+    std::vector<ex> MA(n);
+    for (int i = 0; i < n; ++i) MA[i] = define(fmt::format("MA_{}_", b), along(p[i]));
+    // Eq. (33): the nonholonomic components sum_i A^i_k (M A_b)_i, all k at once via a^T y = M A_b.
+    y[b] = detail::solve_transposed(S.a, plan, MA, fmt::format("I_{}_", b), define);
+  }
+  std::vector<ex> y0 = detail::solve_transposed(S.a, plan, r, "I_r_", define);
+
+  // Eq. (35b): I_k - Theta_k = 0 for k = m+1..n, i.e. Mbar wdot = f.
+  S.Mbar = matrix(k, k);
+  for (int a = 0; a < k; ++a) {
+    for (int b = 0; b < k; ++b) S.Mbar(a, b) = y[b][m + a].subs(sb.alias());
+    S.f.push_back((-y0[m + a]).subs(sb.alias()));
+  }
+  // Eq. (50): lambda_k = I_k - Theta_k for k = 1..m.
+  S.lambda_w = matrix(m, k);
+  for (int j = 0; j < m; ++j) {
+    S.lambda0.push_back(y0[j].subs(sb.alias()));
+    for (int b = 0; b < k; ++b) S.lambda_w(j, b) = y[b][j].subs(sb.alias());
+  }
+  for (int j = 0; j < m; ++j) {
+    ex row = S.a_t[j];
+    for (int i = 0; i < n; ++i) row += S.a(j, i) * S.qd[i];
+    S.residual.push_back(row);
+  }
+  // Steps may still name aliased q' symbols: rewrite them once.
+  for (auto& st : S.steps) st.rhs = st.rhs.subs(sb.alias());
+  S.qd_alias = sb.alias();
+
+  if (n <= kClosedFormMaxN) {
+    auto closed = [&](const ex& e) { return trig_normalize(inline_steps(e.subs(sb.alias()), S.steps).subs(sb.alias())); };
+    for (int i = 0; i < n; ++i) S.qd_closed.push_back(closed(S.qd[i]));
+    for (int a = 0; a < k; ++a) {
+      ex e = -S.f[a];
+      for (int b = 0; b < k; ++b) e += S.Mbar(a, b) * S.wd[b];
+      S.maggi_closed.push_back(closed(e));
+    }
+    for (int j = 0; j < m; ++j) {
+      ex e = S.lambda0[j];
+      for (int b = 0; b < k; ++b) e += S.lambda_w(j, b) * S.wd[b];
+      S.reaction_closed.push_back(closed(e));
+    }
+    // Eq. (21): A in closed form, and Eq. (33): I_k = sum_i A^i_k E_i before the kinematics.
+    matrix inv = S.a.inverse();
+    S.A = matrix(n, n);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) S.A(i, j) = trig_normalize(inv(i, j));
+    S.A_closed_form = true;
+    for (int kk = 0; kk < n; ++kk) {
+      ex e = 0;
+      for (int i = 0; i < n; ++i) e += S.A(i, kk) * S.E[i];
+      S.I_closed.push_back(trig_normalize(e));
+    }
+  }
+  return S;
+}
+
+}  // namespace maggi

@@ -1,0 +1,180 @@
+#include <Eigen/Dense>
+#include <fmt/format.h>
+
+#include <random>
+
+#include "derive/detail/calculus.hpp"
+#include "derive/detail/quasi_velocity_matrix.hpp"
+
+namespace maggi::detail {
+
+using namespace GiNaC;
+
+bool linear_row(const ex& row, const Symbols& s, std::vector<ex>& coeffs, ex& offset) {
+  coeffs.assign(s.n, 0);
+  exmap zero;
+  for (int i = 0; i < s.n; ++i) zero[s.qd[i]] = 0;
+  for (int i = 0; i < s.n; ++i) {
+    coeffs[i] = row.diff(s.qd[i]);
+    for (int j = 0; j < s.n; ++j)
+      if (!normal(coeffs[i].diff(s.qd[j])).is_zero()) return false;
+  }
+  offset = row.subs(zero);
+  return true;
+}
+
+namespace {
+
+// Numerical rank of the first `rows` rows at a few random configurations: a structural property
+// of the model should hold at all of them, so the largest rank seen counts.
+int numeric_rank(const std::vector<std::vector<ex>>& rows, const std::vector<ex>& point_syms, int n) {
+  std::mt19937 rng(12345);
+  std::uniform_real_distribution<double> dist(0.3, 1.7);
+  int best = 0;
+  for (int trial = 0; trial < 3; ++trial) {
+    exmap values;
+    for (const auto& sy : point_syms) values[sy] = dist(rng);
+    Eigen::MatrixXd M(rows.size(), n);
+    for (size_t r = 0; r < rows.size(); ++r)
+      for (int c = 0; c < n; ++c) M(r, c) = evaluate(rows[r][c], values);
+    Eigen::FullPivLU<Eigen::MatrixXd> lu(M);
+    lu.setThreshold(1e-10);
+    best = std::max(best, static_cast<int>(lu.rank()));
+  }
+  return best;
+}
+
+}  // namespace
+
+std::optional<QuasiVelocityMatrix> quasi_velocity_matrix(const ModelSpec& spec, const Symbols& s,
+                                                         const std::vector<ex>& point_syms, Diagnostics& d) {
+  const int n = spec.n(), m = spec.m();
+  QuasiVelocityMatrix out;
+  std::vector<std::vector<ex>> rows;
+  std::vector<ex> offsets;
+  for (int k = 0; k < m; ++k) {
+    std::vector<ex> c;
+    ex off;
+    const auto& f = spec.constraints[k].expr;
+    if (!linear_row(f.value, s, c, off)) {
+      d.error(f.loc, "constraint is not linear in the velocities",
+              "Maggi's equations take constraints sum_i a_i(q,t) q_i' + a_0(q,t) = 0 (Eq. 4); "
+              "write nonlinear ones at position level or linearize them");
+      return std::nullopt;
+    }
+    bool any = false;
+    for (const auto& ci : c) any = any || !ci.is_zero();
+    if (!any) {
+      d.error(f.loc, "constraint has no velocity in it", "a velocity constraint must contain at least one q'");
+      return std::nullopt;
+    }
+    rows.push_back(c);
+    offsets.push_back(off);
+    if (numeric_rank(rows, point_syms, n) < k + 1) {
+      d.error(f.loc,
+              k == 0 ? std::string("constraint is degenerate")
+                     : fmt::format("constraints are dependent: constraint {} is a combination of the ones before it", k + 1),
+              "the m constraint rows must have rank m (Eq. 4); remove the redundant one");
+      return std::nullopt;
+    }
+  }
+  if (spec.completion == Completion::quasi_velocities) {
+    if (static_cast<int>(spec.quasi_velocities.size()) != n - m) {
+      d.error(spec.completion_loc,
+              fmt::format("{} quasi-velocities given, but n - m = {} - {} = {} are needed", spec.quasi_velocities.size(),
+                          n, m, n - m),
+              "give one completing row per degree of freedom (Eq. 19)");
+      return std::nullopt;
+    }
+    for (int j = 0; j < n - m; ++j) {
+      const auto& w = spec.quasi_velocities[j];
+      std::vector<ex> c;
+      ex off;
+      if (!linear_row(w.expr.value, s, c, off)) {
+        d.error(w.expr.loc, fmt::format("quasi-velocity '{}' is not linear in the velocities", w.name),
+                "quasi-velocities are linear combinations of the q' (Eq. 19)");
+        return std::nullopt;
+      }
+      rows.push_back(c);
+      offsets.push_back(off);
+      if (numeric_rank(rows, point_syms, n) < m + j + 1) {
+        d.error(w.expr.loc, fmt::format("quasi-velocity '{}' leaves the matrix a singular", w.name),
+                "each completing row must be independent of the constraints and of the rows before it (Eq. 19); "
+                "e.g. do not repeat a constraint direction");
+        return std::nullopt;
+      }
+      out.w.push_back(w.sym);
+      out.speed_names.push_back(w.name);
+    }
+  } else {
+    if (static_cast<int>(spec.dependent.size()) != m) {
+      d.error(spec.completion_loc,
+              fmt::format("{} dependent velocities named, but there are {} constraints", spec.dependent.size(), m),
+              "name one dependent coordinate per constraint (Eq. 36)");
+      return std::nullopt;
+    }
+    // Hadamard form (Eqs. 36-41): the constraint rows solved for the dependent velocities,
+    // omega^k = q'^k - sum b^k_i q'^i - b^k_{n+1}, i.e. the rows premultiplied by a_dep^{-1}.
+    matrix adep(m, m);
+    for (int k = 0; k < m; ++k)
+      for (int j = 0; j < m; ++j) adep(k, j) = rows[k][spec.dependent[j]];
+    ex det = trig_normalize(adep.determinant());
+    bool singular = det.is_zero();
+    if (!singular) {
+      std::vector<std::vector<ex>> dep_rows;
+      for (int k = 0; k < m; ++k) {
+        std::vector<ex> r(m);
+        for (int j = 0; j < m; ++j) r[j] = adep(k, j);
+        dep_rows.push_back(r);
+      }
+      singular = numeric_rank(dep_rows, point_syms, m) < m;
+    }
+    if (singular) {
+      std::string names;
+      for (int j : spec.dependent) names += (names.empty() ? "" : ", ") + spec.coordinates[j].name + "'";
+      d.error(spec.completion_loc, fmt::format("the constraints cannot be solved for {}: their pivot block is singular", names),
+              "choose dependent velocities that the constraints determine (the m x m block of a must be nonsingular)");
+      return std::nullopt;
+    }
+    matrix inv = adep.inverse();
+    std::vector<std::vector<ex>> hrows(m, std::vector<ex>(n, 0));
+    std::vector<ex> hoff(m, 0);
+    for (int k = 0; k < m; ++k) {
+      for (int i = 0; i < n; ++i) {
+        ex v = 0;
+        for (int l = 0; l < m; ++l) v += inv(k, l) * rows[l][i];
+        hrows[k][i] = normal(v);
+      }
+      ex v = 0;
+      for (int l = 0; l < m; ++l) v += inv(k, l) * offsets[l];
+      hoff[k] = normal(v);
+    }
+    rows = hrows;
+    offsets = hoff;
+    if (!is_a<numeric>(det)) {
+      std::string names;
+      for (int j : spec.dependent) names += (names.empty() ? "" : ", ") + spec.coordinates[j].name + "'";
+      out.singular.push_back({fmt::format("pivot of the dependent velocities {}", names), det});
+    }
+    std::vector<char> is_dep(n, 0);
+    for (int j : spec.dependent) is_dep[j] = 1;
+    for (int i = 0; i < n; ++i) {
+      if (is_dep[i]) continue;
+      std::vector<ex> r(n, 0);
+      r[i] = 1;
+      rows.push_back(r);
+      offsets.push_back(0);
+      out.w.push_back(symbol(spec.coordinates[i].name + "_dot"));
+      out.speed_names.push_back(spec.coordinates[i].name + "_dot");
+    }
+    out.hadamard = true;
+    out.dependent = spec.dependent;
+  }
+  out.a = matrix(n, n);
+  for (int r = 0; r < n; ++r)
+    for (int c = 0; c < n; ++c) out.a(r, c) = rows[r][c];
+  out.a_t = offsets;
+  return out;
+}
+
+}  // namespace maggi::detail

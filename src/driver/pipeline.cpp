@@ -1,0 +1,206 @@
+#include "driver/pipeline.hpp"
+
+#include <fmt/format.h>
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <ostream>
+#include <sstream>
+
+#include "derive/derive.hpp"
+#include "emit/emit.hpp"
+#include "optimize/optimize.hpp"
+#include "parse/parse.hpp"
+
+namespace maggi {
+
+using namespace GiNaC;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+long peak_rss_bytes() {
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  return ru.ru_maxrss * 1024L;
+}
+
+// Plain-text form for the terminal: q' and v' instead of internal names.
+std::string plain(const ex& e, const MaggiSystem& s) {
+  exmap m;
+  for (int i = 0; i < s.n; ++i) {
+    m[s.qd[i]] = symbol(s.q[i].get_name() + "'");
+    m[s.qdd[i]] = symbol(s.q[i].get_name() + "''");
+  }
+  for (int b = 0; b < s.k; ++b) {
+    if (s.hadamard) {
+      std::string q = s.speed_names[b].substr(0, s.speed_names[b].size() - 4);
+      m[s.w[b]] = symbol(q + "'");
+      m[s.wd[b]] = symbol(q + "''");
+    } else {
+      m[s.wd[b]] = symbol(s.speed_names[b] + "'");
+    }
+  }
+  std::ostringstream os;
+  os << e.subs(m);
+  return os.str();
+}
+
+std::string names(const std::vector<std::string>& v) {
+  std::string s;
+  for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + v[i];
+  return s;
+}
+
+}  // namespace
+
+bool write_atomically(const std::string& path, const std::string& text, std::string& error) {
+  namespace fs = std::filesystem;
+  fs::path target(path);
+  fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) {
+    error = fmt::format("cannot write {}: folder {} does not exist", path, dir.string());
+    return false;
+  }
+  fs::path tmp = dir / fmt::format(".{}.tmp.{}", target.filename().string(), ::getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out << text;
+    out.close();
+    if (!out) {
+      error = fmt::format("cannot write {}", tmp.string());
+      fs::remove(tmp, ec);
+      return false;
+    }
+  }
+  fs::rename(tmp, target, ec);
+  if (ec) {
+    error = fmt::format("cannot rename {} to {}: {}", tmp.string(), path, ec.message());
+    fs::remove(tmp, ec);
+    return false;
+  }
+  return true;
+}
+
+int run_pipeline(const Options& opt, std::ostream& out, Diagnostics& diags) {
+  auto t0 = Clock::now();
+  auto spec = parse_model(opt.model, diags);
+  double t_parse = seconds_since(t0);
+  if (!spec) return kModelError;
+  if (opt.stop_after == Stage::parse) {
+    out << fmt::format("parsed {}: model '{}', {} coordinates, {} constraints, {} parameters, {} inputs\n", opt.model,
+                       spec->name, spec->n(), spec->m(), spec->parameters.size(), spec->inputs.size());
+    return kOk;
+  }
+  auto t1 = Clock::now();
+  std::optional<MaggiSystem> sys;
+  try {
+    sys = derive(*spec, diags);
+  } catch (const std::exception& e) {
+    diags.error({opt.model, 0, 0}, std::string("derivation failed: ") + e.what(),
+                "this is a bug in maggi-gen if the model file is valid; please report it with the model");
+  }
+  double t_derive = seconds_since(t1);
+  if (!sys) return kModelError;
+  auto summary = [&] {
+    if (opt.quiet) return;
+    out << fmt::format("maggi-gen {}: {} -> model '{}'\n", kVersion, opt.model, sys->name);
+    std::vector<std::string> qn;
+    for (const auto& c : spec->coordinates) qn.push_back(c.name);
+    out << fmt::format("  n = {} coordinates ({}), m = {} constraints, {} independent speeds ({})\n", sys->n, names(qn),
+                       sys->m, sys->k, names(sys->speed_names));
+    out << "  solve of a: " << sys->strategy << "\n";
+    if (sys->singular.empty()) out << "  singular sets: none\n";
+    for (const auto& s : sys->singular) out << "  singular set: " << s.what << " vanishes where " << s.expression << " = 0\n";
+    if (!sys->maggi_closed.empty()) {
+      out << "  kinematics (20):\n";
+      for (int i = 0; i < sys->n; ++i) out << "    " << qn[i] << "' = " << plain(sys->qd_closed[i], *sys) << "\n";
+      out << "  Maggi's equations (35b):\n";
+      for (const auto& e : sys->maggi_closed) out << "    0 = " << plain(e, *sys) << "\n";
+      if (sys->m > 0) out << "  reactions (50):\n";
+      for (int j = 0; j < sys->m; ++j) out << fmt::format("    lambda_{} = ", j + 1) << plain(sys->reaction_closed[j], *sys) << "\n";
+    }
+  };
+  if (opt.stop_after == Stage::derive) {
+    summary();
+    out << fmt::format("  {} named intermediate quantities\n", sys->steps.size());
+    return kOk;
+  }
+  auto t2 = Clock::now();
+  KernelSet ks = optimize(*sys);
+  double t_opt = seconds_since(t2);
+  if (opt.stop_after == Stage::optimize) {
+    summary();
+    for (const Kernel* k : {&ks.rhs, &ks.reactions, &ks.kinematics, &ks.kinetic_energy, &ks.constraint_residuals})
+      out << fmt::format("  kernel {}: {} temporaries, {} outputs, {} operations\n", k->name, k->body.size(),
+                         k->outputs.size(), k->ops);
+    return kOk;
+  }
+  auto t3 = Clock::now();
+  std::string header, latex;
+  try {
+    if (!opt.output.empty() || opt.stop_after == Stage::emit) header = emit_header(*spec, *sys, ks);
+    if (opt.latex || opt.latex_doc) latex = emit_latex(*spec, *sys, opt.latex_doc);
+  } catch (const std::exception& e) {
+    diags.error({opt.model, 0, 0}, std::string("emission failed: ") + e.what(), "this is a bug in maggi-gen");
+    return kModelError;
+  }
+  double t_emit = seconds_since(t3);
+  if (!opt.output.empty()) {
+    std::string err;
+    if (!write_atomically(opt.output, header, err)) {
+      diags.error({opt.output, 0, 0}, err, "check that the output folder exists and is writable");
+      return kIoError;
+    }
+  }
+  double total = seconds_since(t0);
+  if (opt.latex || opt.latex_doc) {
+    out << latex;
+  } else {
+    summary();
+    if (!opt.quiet) {
+      out << fmt::format("  operations after CSE: rhs {}, reactions {}\n", ks.rhs.ops, ks.reactions.ops);
+      out << fmt::format("  time: parse {:.3f} s, derive {:.3f} s, optimize {:.3f} s, emit {:.3f} s\n", t_parse,
+                         t_derive, t_opt, t_emit);
+      out << (opt.output.empty() ? std::string("  no header written (give -o FILE.hpp)\n")
+                                 : fmt::format("  header written to {}\n", opt.output));
+    }
+  }
+  if (!opt.stats.empty()) {
+    std::string json = fmt::format(
+        "{{\"model\": \"{}\", \"n\": {}, \"m\": {}, \"parse_s\": {:.6f}, \"derive_s\": {:.6f}, \"optimize_s\": {:.6f}, "
+        "\"emit_s\": {:.6f}, \"total_s\": {:.6f}, \"ops_after_cse\": {}, \"ops_reactions\": {}, \"peak_rss_bytes\": {}, "
+        "\"strategy\": \"{}\"}}\n",
+        sys->name, sys->n, sys->m, t_parse, t_derive, t_opt, t_emit, total, ks.rhs.ops, ks.reactions.ops,
+        peak_rss_bytes(), sys->strategy);
+    std::string err;
+    if (!write_atomically(opt.stats, json, err)) {
+      diags.error({opt.stats, 0, 0}, err);
+      return kIoError;
+    }
+  }
+  return kOk;
+}
+
+std::optional<std::string> emit_header_for(const std::string& model_path, Diagnostics& diags) {
+  auto spec = parse_model(model_path, diags);
+  if (!spec) return std::nullopt;
+  std::optional<MaggiSystem> sys;
+  try {
+    sys = derive(*spec, diags);
+    if (!sys) return std::nullopt;
+    return emit_header(*spec, *sys, optimize(*sys));
+  } catch (const std::exception& e) {
+    diags.error({model_path, 0, 0}, std::string("derivation failed: ") + e.what());
+    return std::nullopt;
+  }
+}
+
+}  // namespace maggi

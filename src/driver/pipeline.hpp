@@ -1,0 +1,35 @@
+// The pipeline parse -> derive -> optimize -> emit, one entry per stage; the CLI only maps
+// options onto Options and the outcome onto an exit code.
+#pragma once
+#include <iosfwd>
+#include <optional>
+#include <string>
+
+#include "diag/diagnostics.hpp"
+
+namespace maggi {
+
+enum class Stage { parse, derive, optimize, emit };
+
+struct Options {
+  std::string model;             // model file
+  std::string output;            // -o FILE.hpp; empty: no header written
+  bool latex = false;            // --latex: equations as LaTeX on stdout
+  bool latex_doc = false;        // --latex-doc: a standalone document on stdout
+  std::optional<Stage> stop_after;
+  std::string stats;             // --stats FILE.json
+  bool quiet = false;            // no summary
+};
+
+enum ExitCode { kOk = 0, kModelError = 1, kUsageError = 2, kIoError = 3 };
+
+int run_pipeline(const Options& opt, std::ostream& out, Diagnostics& diags);
+
+// Model file -> header text, for the runtime (simulate) and tests; nullopt on error.
+std::optional<std::string> emit_header_for(const std::string& model_path, Diagnostics& diags);
+
+// Write `text` to `path` through a temporary in the same folder and a rename, so a failure
+// leaves no file created or truncated.
+bool write_atomically(const std::string& path, const std::string& text, std::string& error);
+
+}  // namespace maggi

@@ -1,0 +1,17 @@
+// Stage 4: kernels -> text. The C++ header follows the contract in the README ("The emitted
+// header"); the LaTeX shows E_i(T), a, A, the Maggi equations and the reactions.
+#pragma once
+#include <string>
+
+#include "derive/derive.hpp"
+#include "optimize/optimize.hpp"
+#include "parse/model_spec.hpp"
+
+namespace maggi {
+
+inline constexpr const char* kVersion = "0.1.0";
+
+std::string emit_header(const ModelSpec& spec, const MaggiSystem& sys, const KernelSet& ks);
+std::string emit_latex(const ModelSpec& spec, const MaggiSystem& sys, bool standalone_document);
+
+}  // namespace maggi

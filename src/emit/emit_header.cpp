@@ -1,0 +1,256 @@
+#include <fmt/format.h>
+
+#include <sstream>
+#include <unordered_set>
+
+#include "emit/emit.hpp"
+#include "emit/printers.hpp"
+#include "emit/templates.hpp"
+
+namespace maggi {
+
+using namespace GiNaC;
+
+namespace {
+
+using SymSet = std::unordered_set<ex, std::hash<ex>, ex_is_equal>;
+
+void used_symbols(const ex& e, SymSet& seen, SymSet& out) {
+  if (is_a<symbol>(e)) {
+    out.insert(e);
+    return;
+  }
+  if (!seen.insert(e).second) return;
+  for (size_t i = 0; i < e.nops(); ++i) used_symbols(e.op(i), seen, out);
+}
+
+std::string join(const std::vector<std::string>& v, const std::string& sep) {
+  std::string s;
+  for (size_t i = 0; i < v.size(); ++i) s += (i ? sep : "") + v[i];
+  return s;
+}
+
+std::string quoted_array(const std::string& name, const std::string& size, const std::vector<std::string>& items) {
+  std::vector<std::string> q;
+  for (const auto& i : items) q.push_back("\"" + i + "\"");
+  if (q.empty()) return fmt::format("inline constexpr std::array<const char*, {}> {}{{}};\n", size, name);
+  return fmt::format("inline constexpr std::array<const char*, {}> {}{{{{{}}}}};\n", size, name, join(q, ", "));
+}
+
+class HeaderWriter {
+ public:
+  HeaderWriter(const ModelSpec& spec, const MaggiSystem& sys) : spec_(spec), sys_(sys), cpp_(namer()) {}
+
+  std::string declarations() const {
+    std::string s;
+    s += "// Parameters with the model's defaults; one member per parameter, in model order.\n";
+    s += "template <class Scalar>\nstruct BasicParameters {\n";
+    for (const auto& p : spec_.parameters)
+      s += fmt::format("  Scalar {} = static_cast<Scalar>({}L);\n", p.name, literal(p));
+    s += "};\nusing Parameters = BasicParameters<double>;\n\n";
+    s += "// Impressed-force inputs, supplied at run time (default 0).\n";
+    s += "template <class Scalar>\nstruct BasicInputs {\n";
+    for (const auto& u : spec_.inputs) s += fmt::format("  Scalar {} = 0;\n", u.name);
+    s += "};\nusing Inputs = BasicInputs<double>;\n\n";
+    s += fmt::format(
+        "inline constexpr int n_coordinates = {}, n_constraints = {}, n_speeds = {}, n_state = {},\n"
+        "                     n_parameters = {}, n_inputs = {};\n",
+        sys_.n, sys_.m, sys_.k, sys_.n + sys_.k, spec_.parameters.size(), spec_.inputs.size());
+    s += fmt::format("inline constexpr const char* model_name = \"{}\";\n", spec_.name);
+    s += fmt::format("inline constexpr const char* formulation = \"{}\";\n", formulation());
+    s += quoted_array("state_names", "n_state", state_names());
+    std::vector<std::string> pn, in, rn;
+    for (const auto& p : spec_.parameters) pn.push_back(p.name);
+    for (const auto& u : spec_.inputs) in.push_back(u.name);
+    for (int j = 0; j < sys_.m; ++j) rn.push_back(fmt::format("lambda_{}", j + 1));
+    s += quoted_array("parameter_names", "n_parameters", pn);
+    s += quoted_array("input_names", "n_inputs", in);
+    s += quoted_array("reaction_names", "n_constraints", rn);
+    s += "\n// Build the structs from arrays in parameter_names / input_names order (for runtimes and sweeps).\n";
+    s += from_array("BasicParameters", "parameters_from_array", pn);
+    s += from_array("BasicInputs", "inputs_from_array", in);
+    return s;
+  }
+
+  std::string function(const Kernel& k, const std::string& name, const std::string& doc, const std::string& out_param,
+                       const std::string& tail, const std::string& ret = "void") const {
+    std::string s = doc;
+    s += fmt::format(
+        "template <class Scalar>\n{} {}([[maybe_unused]] Scalar t, [[maybe_unused]] const Scalar* x_,\n"
+        "    [[maybe_unused]] const BasicParameters<Scalar>& p_, [[maybe_unused]] const BasicInputs<Scalar>& u_{}) {{\n",
+        ret, name, out_param.empty() ? "" : ", " + out_param);
+    s += fmt::format("  // {} temporaries, {} operations\n", k.body.size(), k.ops);
+    s += unpack(k);
+    for (const auto& a : k.body) s += fmt::format("  const Scalar {} = {};\n", a.lhs.get_name(), cpp_.print(a.rhs));
+    s += tail;
+    s += "}\n\n";
+    return s;
+  }
+
+  std::string functions(const KernelSet& ks) const {
+    const int n = sys_.n, m = sys_.m, k = sys_.k;
+    std::string s;
+    auto mass_and_force = [&](const Kernel& kr, size_t& idx) {
+      std::string t;
+      if (k == 0) return t;
+      t += fmt::format("  Eigen::Matrix<Scalar, {0}, {0}> Mbar_;\n  Eigen::Matrix<Scalar, {0}, 1> f_;\n", k);
+      for (int a = 0; a < k; ++a)
+        for (int b = 0; b <= a; ++b) {
+          t += fmt::format("  Mbar_({}, {}) = {};\n", a, b, cpp_.print(kr.outputs[idx++]));
+          if (a != b) t += fmt::format("  Mbar_({}, {}) = Mbar_({}, {});\n", b, a, a, b);
+        }
+      for (int a = 0; a < k; ++a) t += fmt::format("  f_({}) = {};\n", a, cpp_.print(kr.outputs[idx++]));
+      t += "  // Mbar is the reduced mass matrix, symmetric positive definite: LDLT, never an inverse.\n";
+      t += fmt::format("  const Eigen::Matrix<Scalar, {}, 1> wdot_ = Mbar_.ldlt().solve(f_);\n", k);
+      return t;
+    };
+    {
+      std::string tail = "  // q' = A w + A_{n+1} (Eq. 20)\n";
+      size_t idx = 0;
+      for (int i = 0; i < n; ++i) tail += fmt::format("  xdot_[{}] = {};\n", i, cpp_.print(ks.rhs.outputs[idx++]));
+      tail += "  // Maggi's equations (35b): Mbar(q,t) wdot = f(q,w,t)\n";
+      tail += mass_and_force(ks.rhs, idx);
+      for (int a = 0; a < k; ++a) tail += fmt::format("  xdot_[{}] = wdot_({});\n", n + a, a);
+      s += function(ks.rhs, "rhs", "// xdot = [q', wdot]: the kinematics (20) and Maggi's equations (35b).\n",
+                    "Scalar* xdot_", tail);
+    }
+    {
+      std::string tail;
+      size_t idx = 0;
+      if (m > 0) {
+        tail += mass_and_force(ks.reactions, idx);
+        tail += "  // lambda_k = I_k - Theta_k, k = 1..m (Eq. 50), at the accelerations of (35b)\n";
+        size_t l0 = idx, lw = idx + m;
+        for (int j = 0; j < m; ++j) {
+          std::string e = cpp_.print(ks.reactions.outputs[l0 + j]);
+          for (int b = 0; b < k; ++b)
+            e += fmt::format(" + ({})*wdot_({})", cpp_.print(ks.reactions.outputs[lw + j * k + b]), b);
+          tail += fmt::format("  lambda_[{}] = {};\n", j, e);
+        }
+      }
+      s += function(ks.reactions, "reactions",
+                    "// The constraint reactions lambda_k (Eq. 50), with Q^(r)_i = sum_k lambda_k a^k_i (Eq. 16).\n",
+                    "[[maybe_unused]] Scalar* lambda_", tail);
+    }
+    {
+      std::string tail;
+      for (int i = 0; i < n; ++i) tail += fmt::format("  qdot_[{}] = {};\n", i, cpp_.print(ks.kinematics.outputs[i]));
+      s += function(ks.kinematics, "kinematics", "// q' = A w + A_{n+1} (Eq. 20).\n", "Scalar* qdot_", tail);
+    }
+    s += function(ks.kinetic_energy, "kinetic_energy", "// T at the state.\n", "",
+                  fmt::format("  return {};\n", cpp_.print(ks.kinetic_energy.outputs[0])), "Scalar");
+    {
+      std::string tail;
+      for (int j = 0; j < m; ++j)
+        tail += fmt::format("  r_[{}] = {};\n", j, cpp_.print(ks.constraint_residuals.outputs[j]));
+      s += function(ks.constraint_residuals, "constraint_residuals",
+                    "// a^k q' + a^k_{n+1} for k = 1..m (Eq. 4): zero up to rounding on the state.\n",
+                    "[[maybe_unused]] Scalar* r_", tail);
+    }
+    s += "// double overloads (the common case; no template argument needed)\n";
+    s += "inline void rhs(double t, const double* x, const Parameters& p, const Inputs& u, double* xdot) {\n"
+         "  rhs<double>(t, x, p, u, xdot);\n}\n";
+    s += "inline void reactions(double t, const double* x, const Parameters& p, const Inputs& u, double* lambda) {\n"
+         "  reactions<double>(t, x, p, u, lambda);\n}\n";
+    return s;
+  }
+
+  std::vector<std::string> state_names() const {
+    std::vector<std::string> v;
+    for (const auto& c : spec_.coordinates) v.push_back(c.name);
+    for (const auto& w : sys_.speed_names) v.push_back(w);
+    return v;
+  }
+
+  std::string formulation() const {
+    if (sys_.hadamard) {
+      std::vector<std::string> dep;
+      for (int j : sys_.dependent) dep.push_back(spec_.coordinates[j].name + "'");
+      return fmt::format("Hadamard/Maggi special form (Eqs. 36-43), dependent velocities {}", join(dep, ", "));
+    }
+    if (sys_.m == 0) return "Lagrange (no constraints: Maggi's equations (35b) with a = 1)";
+    return fmt::format("Maggi's equations (35b) in the quasi-velocities {} (Eq. 19)", join(sys_.speed_names, ", "));
+  }
+
+ private:
+  static std::string literal(const Parameter& p) {
+    // The text as written when it is a plain decimal (exact in long double), else the double value.
+    static const std::string digits = "0123456789.eE+-";
+    bool plain = !p.default_text.empty() && p.default_text.find_first_not_of(digits) == std::string::npos;
+    std::string s = plain ? p.default_text : fmt::format("{:.17g}", p.default_value);
+    if (s.find_first_of(".eE") == std::string::npos) s += ".0";
+    return s;
+  }
+
+  std::string from_array(const std::string& type, const std::string& fn, const std::vector<std::string>& names) const {
+    std::string s = fmt::format("template <class Scalar>\n{}<Scalar> {}([[maybe_unused]] const Scalar* values) {{\n  {}<Scalar> r;\n",
+                                type, fn, type);
+    for (size_t i = 0; i < names.size(); ++i) s += fmt::format("  r.{} = values[{}];\n", names[i], i);
+    s += "  return r;\n}\n";
+    return s;
+  }
+
+  std::string unpack(const Kernel& k) const {
+    SymSet seen, used;
+    for (const auto& a : k.body) used_symbols(a.rhs, seen, used);
+    for (const auto& o : k.outputs) used_symbols(o, seen, used);
+    std::string s;
+    for (int i = 0; i < sys_.n; ++i)
+      if (used.count(sys_.q[i])) s += fmt::format("  const Scalar {} = x_[{}];\n", spec_.coordinates[i].name, i);
+    for (int b = 0; b < sys_.k; ++b)
+      if (used.count(sys_.w[b])) s += fmt::format("  const Scalar {} = x_[{}];\n", sys_.speed_names[b], sys_.n + b);
+    for (const auto& p : spec_.parameters)
+      if (used.count(p.sym)) s += fmt::format("  const Scalar {0} = p_.{0};\n", p.name);
+    for (const auto& u : spec_.inputs)
+      if (used.count(u.sym)) s += fmt::format("  const Scalar {0} = u_.{0};\n", u.name);
+    return s;
+  }
+
+  SymbolNamer namer() const {
+    return [](const symbol& s) { return s.get_name(); };
+  }
+
+  const ModelSpec& spec_;
+  const MaggiSystem& sys_;
+  CppPrinter cpp_;
+};
+
+std::string comment_lines(const std::string& text) {
+  if (text.empty()) return "";
+  std::istringstream in(text);
+  std::string line, out;
+  while (std::getline(in, line)) out += "// " + line + "\n";
+  return out;
+}
+
+}  // namespace
+
+std::string emit_header(const ModelSpec& spec, const MaggiSystem& sys, const KernelSet& ks) {
+  HeaderWriter w(spec, sys);
+  std::vector<std::string> singular;
+  for (const auto& s : sys.singular) {
+    CppPrinter p([](const symbol& x) { return x.get_name(); });
+    singular.push_back(fmt::format("{} vanishes where {} = 0", s.what, p.print(s.expression)));
+  }
+  std::map<std::string, std::string> v = {
+      {"TITLE", fmt::format("{}: equations of motion and constraint reactions", spec.name)},
+      {"VERSION", kVersion},
+      {"SOURCE", spec.file},
+      {"DESCRIPTION", comment_lines(spec.description)},
+      {"FORMULATION", w.formulation()},
+      {"STRATEGY", sys.strategy},
+      {"SINGULAR", singular.empty() ? std::string("none") : join(singular, "; ")},
+      {"N", std::to_string(sys.n)},
+      {"M", std::to_string(sys.m)},
+      {"K", std::to_string(sys.k)},
+      {"STATE", join(w.state_names(), ", ")},
+      {"OPS", fmt::format("rhs {}, reactions {}, kinematics {}, kinetic_energy {}, constraint_residuals {}", ks.rhs.ops,
+                          ks.reactions.ops, ks.kinematics.ops, ks.kinetic_energy.ops, ks.constraint_residuals.ops)},
+      {"NAMESPACE", spec.name},
+      {"DECLARATIONS", w.declarations()},
+      {"FUNCTIONS", w.functions(ks)},
+  };
+  return templates::render("model.hpp.in", v);
+}
+
+}  // namespace maggi

@@ -1,0 +1,130 @@
+#include <fmt/format.h>
+
+#include <regex>
+
+#include "emit/emit.hpp"
+#include "emit/printers.hpp"
+#include "emit/templates.hpp"
+
+namespace maggi {
+
+using namespace GiNaC;
+
+namespace {
+
+class Tex {
+ public:
+  Tex(const ModelSpec& spec, const MaggiSystem& sys) {
+    names_[sys.t] = "t";
+    for (int i = 0; i < sys.n; ++i) {
+      std::string b = tex_name(spec.coordinates[i].name);
+      names_[sys.q[i]] = b;
+      names_[sys.qd[i]] = "\\dot{" + b + "}";
+      names_[sys.qdd[i]] = "\\ddot{" + b + "}";
+    }
+    for (int b = 0; b < sys.k; ++b) {
+      if (sys.hadamard) {
+        // Hadamard speeds are the independent q' themselves
+        std::string q = sys.speed_names[b].substr(0, sys.speed_names[b].size() - 4);
+        names_[sys.w[b]] = "\\dot{" + tex_name(q) + "}";
+        names_[sys.wd[b]] = "\\ddot{" + tex_name(q) + "}";
+      } else {
+        names_[sys.w[b]] = tex_name(sys.speed_names[b]);
+        names_[sys.wd[b]] = "\\dot{" + tex_name(sys.speed_names[b]) + "}";
+      }
+    }
+    for (const auto& p : spec.parameters) names_[p.sym] = tex_name(p.name);
+    for (const auto& u : spec.inputs) names_[u.sym] = tex_name(u.name);
+  }
+  std::string operator()(const ex& e) const {
+    LatexPrinter p([this](const symbol& s) {
+      auto it = names_.find(s);
+      return it == names_.end() ? std::string() : it->second;
+    });
+    return p.print(e);
+  }
+  std::string name(const ex& s) const { return names_.at(s); }
+
+ private:
+  std::map<ex, std::string, ex_is_less> names_;
+};
+
+std::string matrix_tex(const Tex& tex, const matrix& M) {
+  std::string s = "\\begin{pmatrix}\n";
+  for (unsigned r = 0; r < M.rows(); ++r) {
+    for (unsigned c = 0; c < M.cols(); ++c) s += (c ? " & " : "") + tex(M(r, c));
+    s += r + 1 < M.rows() ? " \\\\\n" : "\n";
+  }
+  return s + "\\end{pmatrix}";
+}
+
+}  // namespace
+
+std::string emit_latex(const ModelSpec& spec, const MaggiSystem& sys, bool document) {
+  Tex tex(spec, sys);
+  std::string s;
+  auto eqs = [&](const std::string& title, const std::vector<std::string>& lines) {
+    s += fmt::format("% {}\n\\paragraph{{{}}}\n\\begin{{align*}}\n", title, title);
+    for (size_t i = 0; i < lines.size(); ++i) s += lines[i] + (i + 1 < lines.size() ? " \\\\\n" : "\n");
+    s += "\\end{align*}\n\n";
+  };
+  eqs("Kinetic energy and impressed forces", [&] {
+    std::vector<std::string> l{"T &= " + tex(sys.T)};
+    for (int i = 0; i < sys.n; ++i) l.push_back(fmt::format("Q_{{{}}} &= {}", tex.name(sys.q[i]), tex(sys.Q[i])));
+    return l;
+  }());
+  eqs("Euler--Lagrange terms, Eq. (11)", [&] {
+    std::vector<std::string> l;
+    for (int i = 0; i < sys.n; ++i)
+      l.push_back(fmt::format("E_{{{}}}(T) &= {}", tex.name(sys.q[i]), tex(sys.E[i].expand())));
+    return l;
+  }());
+  {
+    std::vector<ex> omega;
+    std::string rows;
+    s += "% Eq. (19)\n\\paragraph{Constraint matrix completed with quasi-velocities, Eq. (19)}\n";
+    s += "Rows $1..m$ are the constraints ($\\omega^k = 0$), the others the independent speeds.\n";
+    s += "\\[\n\\mathbf{a} = " + matrix_tex(tex, sys.a);
+    bool any_t = false;
+    for (const auto& x : sys.a_t) any_t = any_t || !x.is_zero();
+    if (any_t) {
+      matrix at(sys.n, 1);
+      for (int i = 0; i < sys.n; ++i) at(i, 0) = sys.a_t[i];
+      s += ",\\qquad a_{n+1} = " + matrix_tex(tex, at);
+    }
+    s += "\n\\]\n\n";
+  }
+  if (sys.A_closed_form) s += "% Eq. (21)\n\\paragraph{Its inverse, Eq. (21)}\n\\[\n\\mathbf{A} = \\mathbf{a}^{-1} = " +
+                              matrix_tex(tex, sys.A) + "\n\\]\n\n";
+  else s += "\\paragraph{Its inverse} is applied by " + sys.strategy + ".\n\n";
+  if (!sys.qd_closed.empty()) {
+    eqs("Kinematic equations, Eq. (20)", [&] {
+      std::vector<std::string> l;
+      for (int i = 0; i < sys.n; ++i) l.push_back(fmt::format("{} &= {}", tex.name(sys.qd[i]), tex(sys.qd_closed[i])));
+      return l;
+    }());
+    eqs("Maggi's equations, Eq. (35b): $I_k - \\Theta_k = 0$, $k = m+1..n$", [&] {
+      std::vector<std::string> l;
+      for (const auto& e : sys.maggi_closed) l.push_back(tex(e) + " &= 0");
+      return l;
+    }());
+    if (sys.m > 0)
+      eqs("Constraint reactions, Eq. (50): $\\lambda_k = I_k - \\Theta_k$, $k = 1..m$", [&] {
+        std::vector<std::string> l;
+        for (int j = 0; j < sys.m; ++j) l.push_back(fmt::format("\\lambda_{{{}}} &= {}", j + 1, tex(sys.reaction_closed[j])));
+        l.push_back("Q^{(r)}_i &= \\textstyle\\sum_k \\lambda_k a^k_i \\quad\\text{(Eq. 16)}");
+        return l;
+      }());
+  } else {
+    s += "\\paragraph{Maggi's equations, Eq. (35b)} $\\bar{M}\\,\\dot{w} = f$ with $\\bar M = A_{ind}^T M A_{ind}$ and "
+         "$f = -A_{ind}^T(E(T)|_{\\dot w = 0} - Q)$, and the reactions $\\lambda = A_{dep}^T(E(T) - Q)$ (Eq. 50), are "
+         "emitted as straight-line code; the model is too large for closed forms to be readable.\n\n";
+  }
+  if (!document) return s;
+  return templates::render("latex_doc.tex.in", {{"TITLE", fmt::format("Maggi's equations for \\texttt{{{}}}",
+                                                                       std::regex_replace(spec.name, std::regex("_"), "\\_"))},
+                                                {"VERSION", kVersion},
+                                                {"BODY", s}});
+}
+
+}  // namespace maggi

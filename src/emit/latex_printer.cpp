@@ -1,0 +1,144 @@
+#include <fmt/format.h>
+
+#include <regex>
+#include <set>
+#include <stdexcept>
+
+#include "emit/printers.hpp"
+
+#include <sstream>
+
+namespace maggi {
+
+using namespace GiNaC;
+
+namespace {
+std::string num_str(const numeric& x) {
+  std::ostringstream os;
+  os << x;
+  return os.str();
+}
+constexpr int kSum = 0, kProduct = 1, kAtom = 2;
+std::string paren(const std::string& s, bool wrap) { return wrap ? "\\left(" + s + "\\right)" : s; }
+bool negative_term(const ex& e) {
+  if (is_a<numeric>(e)) return ex_to<numeric>(e).is_negative();
+  if (is_a<mul>(e)) {
+    const ex& c = e.op(e.nops() - 1);
+    return is_a<numeric>(c) && ex_to<numeric>(c).is_negative();
+  }
+  return false;
+}
+std::string function_name(const ex& e) {
+  static const std::map<std::string, std::string> fns = {
+      {"sin", "\\sin"}, {"cos", "\\cos"}, {"tan", "\\tan"}, {"exp", "\\exp"}, {"log", "\\log"}};
+  std::string name = ex_to<function>(e).get_name();
+  auto it = fns.find(name);
+  if (it == fns.end() || e.nops() != 1) throw std::invalid_argument("cannot print function " + name);
+  return it->second;
+}
+}  // namespace
+
+std::string tex_name(const std::string& name) {
+  static const std::set<std::string> greek = {
+      "alpha", "beta",  "gamma", "delta", "epsilon", "zeta",  "eta",   "theta", "iota",  "kappa",   "lambda",
+      "mu",    "nu",    "xi",    "pi",    "rho",     "sigma", "tau",   "upsilon", "phi", "chi",     "psi",
+      "omega", "Gamma", "Delta", "Theta", "Lambda",  "Xi",    "Pi",    "Sigma", "Upsilon", "Phi", "Psi", "Omega"};
+  static const std::regex parts("([A-Za-z]+?)_?([0-9]+|_[A-Za-z0-9_]+)?");
+  std::smatch mt;
+  std::string base = name, sub;
+  if (std::regex_match(name, mt, parts)) {
+    base = mt[1];
+    sub = mt[2];
+    if (!sub.empty() && sub[0] == '_') sub.erase(0, 1);
+  }
+  auto texbase = [&](const std::string& b) {
+    if (greek.count(b)) return "\\" + b;
+    if (b.size() == 1) return b;
+    return "\\mathit{" + b + "}";
+  };
+  std::string s = texbase(base);
+  if (!sub.empty()) {
+    std::string texsub = std::regex_replace(sub, std::regex("_"), "\\_");
+    s += "_{" + texsub + "}";
+  }
+  return s;
+}
+
+std::string LatexPrinter::product(const ex& e, int prec) const {
+  numeric coeff = 1;
+  std::vector<std::string> num, den;
+  for (size_t i = 0; i < e.nops(); ++i) {
+    const ex& f = e.op(i);
+    if (is_a<numeric>(f)) {
+      coeff *= ex_to<numeric>(f);
+    } else if (is_a<GiNaC::power>(f) && is_a<numeric>(f.op(1)) && ex_to<numeric>(f.op(1)).is_negative()) {
+      den.push_back(print(pow(f.op(0), -f.op(1)), kProduct));
+    } else {
+      num.push_back(print(f, kProduct));
+    }
+  }
+  bool neg = coeff.is_negative();
+  numeric c = abs(coeff);
+  if (c.numer() != 1) num.insert(num.begin(), num_str(c.numer()));
+  if (c.denom() != 1) den.insert(den.begin(), num_str(c.denom()));
+  auto join = [](const std::vector<std::string>& v) {
+    std::string s;
+    for (size_t i = 0; i < v.size(); ++i) s += (i ? " " : "") + v[i];
+    return s.empty() ? std::string("1") : s;
+  };
+  std::string s = den.empty() ? join(num) : "\\frac{" + join(num) + "}{" + join(den) + "}";
+  if (neg) return paren("-" + s, prec > kSum);
+  return paren(s, prec > kProduct);
+}
+
+std::string LatexPrinter::print(const ex& e, int prec) const {
+  if (is_a<numeric>(e)) {
+    numeric x = ex_to<numeric>(e);
+    std::string s;
+    if (x.is_integer()) s = num_str(x);
+    else if (x.is_rational()) s = fmt::format("\\frac{{{}}}{{{}}}", num_str(abs(x.numer())), num_str(x.denom()));
+    else s = fmt::format("{:.17g}", x.to_double());
+    if (x.is_rational() && !x.is_integer() && x.is_negative()) s = "-" + s;
+    return paren(s, x.is_negative() && prec > kSum);
+  }
+  if (is_a<symbol>(e)) {
+    std::string s = namer_(ex_to<symbol>(e));
+    if (s.empty()) throw std::invalid_argument("no name for symbol " + ex_to<symbol>(e).get_name());
+    return s;
+  }
+  if (is_a<constant>(e)) {
+    if (e.is_equal(Pi)) return "\\pi";
+    throw std::invalid_argument("cannot print constant");
+  }
+  if (is_a<add>(e)) {
+    std::string s;
+    for (size_t i = 0; i < e.nops(); ++i) {
+      const ex& term = e.op(i);
+      if (negative_term(term)) s += (i ? " - " : "-") + print(-term, kProduct);
+      else s += (i ? " + " : "") + print(term, kSum);
+    }
+    return paren(s, prec > kSum);
+  }
+  if (is_a<mul>(e)) return product(e, prec);
+  if (is_a<GiNaC::power>(e)) {
+    const ex &b = e.op(0), &x = e.op(1);
+    if (is_a<numeric>(x) && ex_to<numeric>(x).is_negative()) return "\\frac{1}{" + print(pow(b, -x), kSum) + "}";
+    if (x.is_equal(numeric(1, 2))) return "\\sqrt{" + print(b, kSum) + "}";
+    if (is_a<function>(b)) {
+      // \sin^{2}\phi reads better than (\sin\phi)^2
+      const ex& arg = b.op(0);
+      std::string a = is_a<symbol>(arg) ? " " + print(arg, kAtom) : paren(print(arg, kSum), true);
+      return function_name(b) + "^{" + print(x, kSum) + "}" + a;
+    }
+    return print(b, kAtom) + "^{" + print(x, kSum) + "}";
+  }
+  if (is_a<function>(e)) {
+    const ex& arg = e.op(0);
+    std::string f = function_name(e);
+    if (is_a<symbol>(arg)) return f + " " + print(arg, kAtom);
+    return f + paren(print(arg, kSum), true);
+  }
+  throw std::invalid_argument("cannot print expression node");
+}
+
+}  // namespace maggi

@@ -1,0 +1,39 @@
+#include "optimize/optimize.hpp"
+
+namespace maggi {
+
+using namespace GiNaC;
+
+namespace {
+void append_mass_and_force(const MaggiSystem& s, std::vector<ex>& out) {
+  for (int a = 0; a < s.k; ++a)
+    for (int b = 0; b <= a; ++b) out.push_back(s.Mbar(a, b));
+  for (int a = 0; a < s.k; ++a) out.push_back(s.f[a]);
+}
+}  // namespace
+
+KernelSet optimize(const MaggiSystem& s) {
+  KernelSet ks;
+  std::vector<ex> qd;
+  for (int i = 0; i < s.n; ++i) qd.push_back(ex(s.qd[i]).subs(s.qd_alias));
+
+  std::vector<ex> rhs = qd;
+  append_mass_and_force(s, rhs);
+  ks.rhs = build_kernel("rhs", rhs, s.steps);
+
+  std::vector<ex> reac;
+  append_mass_and_force(s, reac);
+  for (int j = 0; j < s.m; ++j) reac.push_back(s.lambda0[j]);
+  for (int j = 0; j < s.m; ++j)
+    for (int b = 0; b < s.k; ++b) reac.push_back(s.lambda_w(j, b));
+  ks.reactions = build_kernel("reactions", reac, s.steps);
+
+  ks.kinematics = build_kernel("kinematics", qd, s.steps);
+  ks.kinetic_energy = build_kernel("kinetic_energy", {s.T.subs(s.qd_alias)}, s.steps);
+  std::vector<ex> res;
+  for (const auto& r : s.residual) res.push_back(r.subs(s.qd_alias));
+  ks.constraint_residuals = build_kernel("constraint_residuals", res, s.steps);
+  return ks;
+}
+
+}  // namespace maggi

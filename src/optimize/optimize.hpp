@@ -1,0 +1,18 @@
+// Stage 3 entry: MaggiSystem -> one kernel per emitted function, each CSE'd over all its outputs.
+#pragma once
+#include "derive/derive.hpp"
+#include "optimize/kernel.hpp"
+
+namespace maggi {
+
+// Output layouts (the emitter relies on them):
+//   rhs:        q' (n), Mbar lower triangle row by row (k(k+1)/2), f (k)
+//   reactions:  Mbar lower triangle, f, lambda0 (m), lambda_w row-major (m x k)
+//   kinematics: q' (n);  kinetic_energy: T;  constraint_residuals: a q' + a_t (m)
+struct KernelSet {
+  Kernel rhs, reactions, kinematics, kinetic_energy, constraint_residuals;
+};
+
+KernelSet optimize(const MaggiSystem& sys);
+
+}  // namespace maggi
