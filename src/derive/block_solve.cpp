@@ -4,6 +4,7 @@
 #include <functional>
 
 #include "derive/detail/block_solve.hpp"
+#include "derive/detail/calculus.hpp"
 
 namespace maggi::detail {
 
@@ -190,16 +191,16 @@ std::vector<ex> solve_transposed(const matrix& a, const BlockPlan& plan, const s
   return y;
 }
 
-std::string describe(const BlockPlan& plan) {
+std::string describe(const BlockPlan& plan, const GiNaC::lst& config_syms) {
   std::vector<int> sizes;
   for (const auto& c : plan.cols) sizes.push_back(static_cast<int>(c.size()));
   int divisions = 0;
   for (const auto& d : plan.det)
-    if (!is_a<numeric>(d)) ++divisions;
+    if (!free_of(d, config_syms)) ++divisions;
   std::string s = fmt::format("block-triangular solve of a: {} diagonal blocks (largest {}), closed-form block "
                               "inverses, ",
                               plan.cols.size(), *std::max_element(sizes.begin(), sizes.end()));
-  s += divisions == 0 ? "every pivot determinant a nonzero constant (no division by a function of q)"
+  s += divisions == 0 ? "no pivot depends on q or t (no division by a function of the configuration)"
                       : fmt::format("{} pivot determinants depend on q (see singular sets)", divisions);
   return s;
 }

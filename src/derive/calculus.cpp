@@ -1,4 +1,5 @@
 #include <stdexcept>
+#include <unordered_set>
 
 #include "derive/derive.hpp"
 #include "derive/detail/calculus.hpp"
@@ -67,9 +68,46 @@ double evaluate(const ex& e, const exmap& values) {
   return ex_to<numeric>(v).to_double();
 }
 
+namespace {
+using ExSet = std::unordered_set<ex, std::hash<ex>, ex_is_equal>;
+bool is_leaf(const ex& e) { return is_a<symbol>(e) || is_a<numeric>(e) || is_a<constant>(e); }
+bool split_coeff(const ex& e, numeric& c, ex& rest) {
+  if (!is_a<mul>(e)) return false;
+  const ex& last = e.op(e.nops() - 1);
+  if (!is_a<numeric>(last)) return false;
+  c = ex_to<numeric>(last);
+  rest = e / c;
+  return true;
+}
+int ops_of(const ex& e, ExSet& seen) {
+  if (is_leaf(e)) return 0;
+  if (!seen.insert(e).second) return 0;  // shared node: evaluated once
+  int n = 0;
+  numeric c;
+  ex rest;
+  if (split_coeff(e, c, rest)) {
+    return (c == -1 ? 0 : 1) + ops_of(rest, seen);
+  }
+  if (is_a<add>(e) || is_a<mul>(e)) {
+    n = static_cast<int>(e.nops()) - 1;
+    for (size_t i = 0; i < e.nops(); ++i) n += ops_of(e.op(i), seen);
+    return n;
+  }
+  if (is_a<power>(e)) return 1 + ops_of(e.op(0), seen) + ops_of(e.op(1), seen);
+  n = 1;
+  for (size_t i = 0; i < e.nops(); ++i) n += ops_of(e.op(i), seen);
+  return n;
+}
+
+}  // namespace
 }  // namespace detail
 
 using namespace GiNaC;
+
+int count_ops(const ex& e) {
+  detail::ExSet seen;
+  return detail::ops_of(e, seen);
+}
 
 ex directional_derivative(const ex& e, const exmap& tangent) { return detail::DirectionalDerivative(tangent)(e); }
 

@@ -76,6 +76,11 @@ GiNaC::ex trig_normalize(const GiNaC::ex& e);
 
 // Forward-mode directional derivative: Sum_s d e/d s * tangent[s], structure-preserving
 // (shared sub-expressions are differentiated once).
+// Operations to evaluate e, shared nodes once: n-ary + and * count n-1, a power, division,
+// square root or function call counts 1; multiplying by -1 is free (it becomes a subtraction).
+// Comparable to SymPy's count_ops after cse.
+int count_ops(const GiNaC::ex& e);
+
 GiNaC::ex directional_derivative(const GiNaC::ex& e, const GiNaC::exmap& tangent);
 
 }  // namespace maggi

@@ -17,22 +17,51 @@ namespace {
 // size they would be the swollen trees the kernel avoids, so they are not formed.
 constexpr int kClosedFormMaxN = 6;
 
+// Tree size up to `limit` (counts every occurrence; stops early).
+int tree_size(const ex& e, int limit) {
+  int n = 1;
+  for (size_t i = 0; i < e.nops() && n <= limit; ++i) n += tree_size(e.op(i), limit - n);
+  return n;
+}
+
+// A quantity this small (cos(q), -L, 1/L) is cheaper to repeat than to name, and repeating it lets
+// GiNaC cancel what naming would hide (e.g. A*cos(q) - cos(q)*A). Products stay named: inlined
+// into larger products they would merge and lose their sharing.
+bool atom_like(const ex& e) {
+  return is_a<symbol>(e) || is_a<numeric>(e) || is_a<constant>(e) ||
+         (is_a<function>(e) && e.nops() == 1 && is_a<symbol>(e.op(0)));
+}
+bool small(const ex& e) {
+  if (atom_like(e)) return true;
+  if (is_a<mul>(e) && e.nops() == 2 && is_a<numeric>(e.op(1))) return atom_like(e.op(0));
+  if (is_a<power>(e) && is_a<numeric>(e.op(1))) return atom_like(e.op(0));
+  return false;
+}
+
+// Local simplification where it is cheap to try and measured to pay: expand and apply
+// sin^2 + cos^2 = 1, kept only when it lowers the operation count.
+ex locally_simplified(const ex& e) {
+  if (tree_size(e, 80) > 80) return e;
+  ex x = e.expand();
+  x = x.subs(pow(cos(wild(0)), 2) == 1 - pow(sin(wild(0)), 2), subs_options::algebraic).expand();
+  return count_ops(x) < count_ops(e) ? x : e;
+}
+
 class StepBuilder {
  public:
   explicit StepBuilder(std::vector<Assignment>& steps) : steps_(steps) {}
-  // A named intermediate; trivial right-hand sides (a symbol, a number) are propagated instead.
+  // A named intermediate; small right-hand sides are propagated instead.
   ex define(const std::string& name, const ex& rhs) {
-    ex r = rhs.subs(alias_);
-    if (is_a<symbol>(r) || is_a<numeric>(r) || is_a<constant>(r)) return r;
-    if (is_a<mul>(r) && r.nops() == 2 && is_a<numeric>(r.op(1)) && is_a<symbol>(r.op(0))) return r;
+    ex r = locally_simplified(rhs.subs(alias_));
+    if (small(r)) return r;
     symbol s(fmt::format("{}{}_", name, counter_++));
     steps_.push_back({s, r});
     return s;
   }
   // Bind an existing symbol (q'_i) to a value.
   void bind(const symbol& s, const ex& rhs) {
-    ex r = rhs.subs(alias_);
-    if (is_a<symbol>(r) || is_a<numeric>(r)) {
+    ex r = locally_simplified(rhs.subs(alias_));
+    if (small(r)) {
       alias_[s] = r;
       return;
     }
@@ -117,9 +146,11 @@ std::optional<MaggiSystem> derive(const ModelSpec& spec, Diagnostics& d) {
     return std::nullopt;
   }
   const auto& plan = *plan_res.plan;
-  S.strategy = detail::describe(plan);
+  lst config_syms{S.t};
+  for (const auto& q : S.q) config_syms.append(q);
+  S.strategy = detail::describe(plan, config_syms);
   for (size_t b = 0; b < plan.det.size(); ++b) {
-    if (is_a<numeric>(plan.det[b])) continue;
+    if (detail::free_of(plan.det[b], config_syms)) continue;  // a parameter, e.g. the hitch length L_k
     std::string cols;
     for (int c : plan.cols[b]) cols += (cols.empty() ? "" : ", ") + spec.coordinates[c].name + "'";
     if (!S.hadamard) S.singular.push_back({fmt::format("pivot determinant of a for {}", cols), plan.det[b]});

@@ -114,37 +114,12 @@ void collect_symbols(const ex& e, ExSet& seen, std::unordered_set<std::string>& 
   for (size_t i = 0; i < e.nops(); ++i) collect_symbols(e.op(i), seen, names, syms);
 }
 
-int ops_of(const ex& e, ExSet& seen) {
-  if (is_leaf(e)) return 0;
-  if (!seen.insert(e).second) return 0;  // shared node: evaluated once
-  int n = 0;
-  numeric c;
-  ex rest;
-  if (split_coeff(e, c, rest)) {
-    return (c == -1 ? 0 : 1) + ops_of(rest, seen);
-  }
-  if (is_a<add>(e) || is_a<mul>(e)) {
-    n = static_cast<int>(e.nops()) - 1;
-    for (size_t i = 0; i < e.nops(); ++i) n += ops_of(e.op(i), seen);
-    return n;
-  }
-  if (is_a<power>(e)) return 1 + ops_of(e.op(0), seen) + ops_of(e.op(1), seen);
-  n = 1;
-  for (size_t i = 0; i < e.nops(); ++i) n += ops_of(e.op(i), seen);
-  return n;
-}
-
 void dag_nodes(const ex& e, ExSet& seen) {
   if (!seen.insert(e).second) return;
   for (size_t i = 0; i < e.nops(); ++i) dag_nodes(e.op(i), seen);
 }
 
 }  // namespace
-
-int count_ops(const ex& e) {
-  ExSet seen;
-  return ops_of(e, seen);
-}
 
 size_t dag_size(const std::vector<ex>& exprs) {
   ExSet seen;

@@ -24,11 +24,6 @@ struct Kernel {
 Kernel build_kernel(const std::string& name, const std::vector<GiNaC::ex>& outputs,
                     const std::vector<Assignment>& steps);
 
-// Operations to evaluate e with its temporaries as leaves: n-ary + and * count n-1, a power,
-// division, square root or function call counts 1; multiplying by -1 is free (it becomes a
-// subtraction). Comparable to SymPy's count_ops on the same expressions.
-int count_ops(const GiNaC::ex& e);
-
 // Number of distinct nodes of the expression DAG (how big it is in memory).
 size_t dag_size(const std::vector<GiNaC::ex>& exprs);
 

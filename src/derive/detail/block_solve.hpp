@@ -45,6 +45,6 @@ std::vector<GiNaC::ex> solve_transposed(const GiNaC::matrix& a, const BlockPlan&
                                         const std::vector<GiNaC::ex>& v, const std::string& prefix,
                                         const Define& define);
 
-std::string describe(const BlockPlan& plan);
+std::string describe(const BlockPlan& plan, const GiNaC::lst& config_syms);
 
 }  // namespace maggi::detail
