@@ -1,1 +1,53 @@
+# One-line helpers; every test is a ctest entry run by scripts/test.sh.
+add_library(maggi_test_main OBJECT support/catch_main.cpp)
+target_include_directories(maggi_test_main PUBLIC ${CATCH2_INCLUDE_DIR})
+target_link_libraries(maggi_test_main PRIVATE maggi_core)
 
+function(maggi_add_test name)
+  add_executable(${name} ${ARGN} $<TARGET_OBJECTS:maggi_test_main>)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CATCH2_INCLUDE_DIR})
+  target_link_libraries(${name} PRIVATE maggi_core)
+  target_compile_definitions(${name} PRIVATE MAGGI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  maggi_warnings(${name})
+  add_test(NAME ${name} COMMAND ${name})
+endfunction()
+
+maggi_add_test(test_parse parse/test_invalid_models.cpp parse/test_expressions.cpp)
+maggi_add_test(test_derive derive/test_sled_symbolic.cpp)
+maggi_add_test(test_emit emit/test_printers.cpp)
+
+# Emit headers at build time with the CLI itself, then compile a test against them.
+set(MAGGI_GENERATED_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
+file(MAKE_DIRECTORY ${MAGGI_GENERATED_DIR})
+function(maggi_generate out_var model)
+  get_filename_component(stem ${model} NAME_WE)
+  set(header ${MAGGI_GENERATED_DIR}/${stem}.hpp)
+  add_custom_command(OUTPUT ${header}
+    COMMAND maggi-gen ${PROJECT_SOURCE_DIR}/models/${model} -o ${header} --quiet
+    DEPENDS maggi-gen ${PROJECT_SOURCE_DIR}/models/${model}
+    COMMENT "maggi-gen ${model}")
+  set(${out_var} ${${out_var}} ${header} PARENT_SCOPE)
+endfunction()
+set(headers)
+foreach(model sled.yaml sled_dependent.yaml ntrailer/ntrailer_N1.yaml ntrailer/ntrailer_N4.yaml ntrailer/ntrailer_N16.yaml)
+  maggi_generate(headers ${model})
+endforeach()
+# Emitted code must be warning-free under the strict flags: this is the only TU that includes it.
+add_library(maggi_emitted_models STATIC generated/emitted_models.cpp ${headers})
+target_include_directories(maggi_emitted_models PRIVATE ${MAGGI_GENERATED_DIR})
+target_link_libraries(maggi_emitted_models PRIVATE Eigen3::Eigen)
+target_compile_options(maggi_emitted_models PRIVATE ${MAGGI_STRICT_FLAGS} -O1)
+maggi_add_test(test_generated generated/test_generated.cpp support/routh_voss.cpp)
+target_link_libraries(test_generated PRIVATE maggi_emitted_models)
+
+# CLI-level checks: nothing half-written on error; the LaTeX document compiles.
+add_test(NAME cli_errors_leave_no_output
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/errors_leave_no_output.sh $<TARGET_FILE:maggi-gen> ${PROJECT_SOURCE_DIR})
+if(PDFLATEX)
+  add_test(NAME latex_document_compiles
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/latex_compiles.sh $<TARGET_FILE:maggi-gen> ${PROJECT_SOURCE_DIR} ${PDFLATEX})
+endif()
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/run/CMakeLists.txt AND TARGET maggi_run)
+  add_subdirectory(run)
+endif()

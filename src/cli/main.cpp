@@ -9,6 +9,7 @@
 #endif
 
 int main(int argc, char** argv) {
+  maggi::ensure_reproducible_term_order(argc, argv);
 #ifdef MAGGI_HAVE_RUN
   if (argc > 1 && std::string(argv[1]) == "simulate") return maggi::run::simulate_main(argc - 1, argv + 1);
   if (argc > 1 && std::string(argv[1]) == "work-precision") return maggi::run::work_precision_main(argc - 1, argv + 1);

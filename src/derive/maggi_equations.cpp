@@ -16,6 +16,7 @@ namespace {
 // Closed forms (inlined steps, trig-normalized) are for display and the symbolic tests; past this
 // size they would be the swollen trees the kernel avoids, so they are not formed.
 constexpr int kClosedFormMaxN = 6;
+constexpr int kClosedFormMaxOps = 400;
 
 // Tree size up to `limit` (counts every occurrence; stops early).
 int tree_size(const ex& e, int limit) {
@@ -243,6 +244,15 @@ std::optional<MaggiSystem> derive(const ModelSpec& spec, Diagnostics& d) {
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < n; ++j) S.A(i, j) = trig_normalize(inv(i, j));
     S.A_closed_form = true;
+    // Past a few hundred operations a closed form is no longer something to read: drop it.
+    int ops = 0;
+    for (const auto& e : S.maggi_closed) ops += count_ops(e);
+    for (const auto& e : S.reaction_closed) ops += count_ops(e);
+    if (ops > kClosedFormMaxOps) {
+      S.qd_closed.clear();
+      S.maggi_closed.clear();
+      S.reaction_closed.clear();
+    }
     for (int kk = 0; kk < n; ++kk) {
       ex e = 0;
       for (int i = 0; i < n; ++i) e += S.A(i, kk) * S.E[i];

@@ -1,11 +1,13 @@
 #include "driver/pipeline.hpp"
 
 #include <fmt/format.h>
+#include <sys/personality.h>
 #include <sys/resource.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <ostream>
@@ -187,6 +189,17 @@ int run_pipeline(const Options& opt, std::ostream& out, Diagnostics& diags) {
     }
   }
   return kOk;
+}
+
+void ensure_reproducible_term_order(int argc, char** argv) {
+  (void)argc;
+  int current = personality(0xffffffff);
+  if (current == -1 || (current & ADDR_NO_RANDOMIZE)) return;
+  if (std::getenv("MAGGI_NO_REEXEC")) return;
+  if (personality(static_cast<unsigned long>(current | ADDR_NO_RANDOMIZE)) == -1) return;
+  setenv("MAGGI_NO_REEXEC", "1", 1);  // never loop, whatever the kernel does with the flag
+  execv("/proc/self/exe", argv);
+  // exec failed: carry on with the order as it comes
 }
 
 std::optional<std::string> emit_header_for(const std::string& model_path, Diagnostics& diags) {

@@ -32,4 +32,11 @@ std::optional<std::string> emit_header_for(const std::string& model_path, Diagno
 // leaves no file created or truncated.
 bool write_atomically(const std::string& path, const std::string& text, std::string& error);
 
+// GiNaC orders terms by hash values that include the addresses of type_info objects, so with
+// address-space layout randomization the printed term order (and so the emitted text) changes
+// from run to run. Call first in main(): re-executes the process once with randomization off so
+// the same model always gives the same header (compile caches and golden files rely on it).
+// Returns normally (order then varies) where the system refuses.
+void ensure_reproducible_term_order(int argc, char** argv);
+
 }  // namespace maggi

@@ -64,6 +64,10 @@ class HeaderWriter {
     for (const auto& u : spec_.inputs) in.push_back(u.name);
     for (int j = 0; j < sys_.m; ++j) rn.push_back(fmt::format("lambda_{}", j + 1));
     s += quoted_array("parameter_names", "n_parameters", pn);
+    std::vector<std::string> defaults;
+    for (const auto& p : spec_.parameters) defaults.push_back(literal(p));
+    s += fmt::format("inline constexpr std::array<double, n_parameters> parameter_defaults{}",
+                     defaults.empty() ? std::string("{};\n") : "{{" + join(defaults, ", ") + "}};\n");
     s += quoted_array("input_names", "n_inputs", in);
     s += quoted_array("reaction_names", "n_constraints", rn);
     s += "\n// Build the structs from arrays in parameter_names / input_names order (for runtimes and sweeps).\n";

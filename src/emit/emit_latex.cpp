@@ -58,6 +58,28 @@ std::string matrix_tex(const Tex& tex, const matrix& M) {
   return s + "\\end{pmatrix}";
 }
 
+// A long sum broken over lines of a few terms each (pdflatex cannot set a line wider than ~5 m);
+// a single term too long to set is summarized instead of printed.
+std::string broken(const Tex& tex, const ex& e) {
+  constexpr size_t kTermsPerLine = 4, kMaxTermChars = 2500;
+  for (size_t i = 0; i < (is_a<add>(e) ? e.nops() : 1); ++i) {
+    if (tex(is_a<add>(e) ? e.op(i) : e).size() > kMaxTermChars)
+      return fmt::format("\\text{{(an expression of {} operations, too large to typeset; see the emitted code)}}",
+                         count_ops(e));
+  }
+  if (!is_a<add>(e) || e.nops() <= kTermsPerLine) return tex(e);
+  std::string s;
+  for (size_t i = 0; i < e.nops(); ++i) {
+    std::string t = tex(e.op(i));
+    bool neg = !t.empty() && t[0] == '-';
+    if (i > 0 && i % kTermsPerLine == 0) s += " \\
+&\quad ";
+    if (i == 0) s += t;
+    else s += neg ? " - " + t.substr(1) : " + " + t;
+  }
+  return s;
+}
+
 }  // namespace
 
 std::string emit_latex(const ModelSpec& spec, const MaggiSystem& sys, bool document) {
@@ -69,21 +91,35 @@ std::string emit_latex(const ModelSpec& spec, const MaggiSystem& sys, bool docum
     s += "\\end{align*}\n\n";
   };
   eqs("Kinetic energy and impressed forces", [&] {
-    std::vector<std::string> l{"T &= " + tex(sys.T)};
+    std::vector<std::string> l{"T &= " + broken(tex, sys.T)};
     for (int i = 0; i < sys.n; ++i) l.push_back(fmt::format("Q_{{{}}} &= {}", tex.name(sys.q[i]), tex(sys.Q[i])));
     return l;
   }());
-  eqs("Euler--Lagrange terms, Eq. (11)", [&] {
-    std::vector<std::string> l;
-    for (int i = 0; i < sys.n; ++i)
-      l.push_back(fmt::format("E_{{{}}}(T) &= {}", tex.name(sys.q[i]), tex(sys.E[i].expand())));
-    return l;
-  }());
+  // One display per E_i: a single align* must fit TeX's largest dimension (about 5.7 m).
+  s += "% Eq. (11)\n\\paragraph{Euler--Lagrange terms, Eq. (11)}\n";
+  for (int i = 0; i < sys.n; ++i) {
+    ex expanded = sys.E[i].expand();
+    const ex& shown = count_ops(expanded) <= 300 ? expanded : sys.E[i];
+    s += fmt::format("\\begin{{align*}}\nE_{{{}}}(T) &= {}\n\\end{{align*}}\n", tex.name(sys.q[i]), broken(tex, shown));
+  }
+  s += "\n";
   {
     std::vector<ex> omega;
     std::string rows;
     s += "% Eq. (19)\n\\paragraph{Constraint matrix completed with quasi-velocities, Eq. (19)}\n";
     s += "Rows $1..m$ are the constraints ($\\omega^k = 0$), the others the independent speeds.\n";
+    if (sys.n > 8) {
+      // too wide for a matrix: its nonzero entries
+      s += "\\begin{align*}\n";
+      std::string sep;
+      for (int r = 0; r < sys.n; ++r)
+        for (int c = 0; c < sys.n; ++c)
+          if (!sys.a(r, c).is_zero()) {
+            s += sep + fmt::format("a^{{{}}}_{{{}}} &= {}", r + 1, tex.name(sys.q[c]), tex(sys.a(r, c)));
+            sep = " \\\\\n";
+          }
+      s += "\n\\end{align*}\n";
+    } else {
     s += "\\[\n\\mathbf{a} = " + matrix_tex(tex, sys.a);
     bool any_t = false;
     for (const auto& x : sys.a_t) any_t = any_t || !x.is_zero();
@@ -93,6 +129,7 @@ std::string emit_latex(const ModelSpec& spec, const MaggiSystem& sys, bool docum
       s += ",\\qquad a_{n+1} = " + matrix_tex(tex, at);
     }
     s += "\n\\]\n\n";
+    }
   }
   if (sys.A_closed_form) s += "% Eq. (21)\n\\paragraph{Its inverse, Eq. (21)}\n\\[\n\\mathbf{A} = \\mathbf{a}^{-1} = " +
                               matrix_tex(tex, sys.A) + "\n\\]\n\n";
@@ -100,18 +137,18 @@ std::string emit_latex(const ModelSpec& spec, const MaggiSystem& sys, bool docum
   if (!sys.qd_closed.empty()) {
     eqs("Kinematic equations, Eq. (20)", [&] {
       std::vector<std::string> l;
-      for (int i = 0; i < sys.n; ++i) l.push_back(fmt::format("{} &= {}", tex.name(sys.qd[i]), tex(sys.qd_closed[i])));
+      for (int i = 0; i < sys.n; ++i) l.push_back(fmt::format("{} &= {}", tex.name(sys.qd[i]), broken(tex, sys.qd_closed[i])));
       return l;
     }());
     eqs("Maggi's equations, Eq. (35b): $I_k - \\Theta_k = 0$, $k = m+1..n$", [&] {
       std::vector<std::string> l;
-      for (const auto& e : sys.maggi_closed) l.push_back(tex(e) + " &= 0");
+      for (const auto& e : sys.maggi_closed) l.push_back(broken(tex, e) + " &= 0");
       return l;
     }());
     if (sys.m > 0)
       eqs("Constraint reactions, Eq. (50): $\\lambda_k = I_k - \\Theta_k$, $k = 1..m$", [&] {
         std::vector<std::string> l;
-        for (int j = 0; j < sys.m; ++j) l.push_back(fmt::format("\\lambda_{{{}}} &= {}", j + 1, tex(sys.reaction_closed[j])));
+        for (int j = 0; j < sys.m; ++j) l.push_back(fmt::format("\\lambda_{{{}}} &= {}", j + 1, broken(tex, sys.reaction_closed[j])));
         l.push_back("Q^{(r)}_i &= \\textstyle\\sum_k \\lambda_k a^k_i \\quad\\text{(Eq. 16)}");
         return l;
       }());

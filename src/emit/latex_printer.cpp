@@ -1,5 +1,7 @@
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include <regex>
 #include <set>
 #include <stdexcept>
@@ -111,9 +113,13 @@ std::string LatexPrinter::print(const ex& e, int prec) const {
     throw std::invalid_argument("cannot print constant");
   }
   if (is_a<add>(e)) {
+    // A positive term first reads x - y rather than -y + x; otherwise GiNaC's order is kept.
+    std::vector<ex> terms(e.begin(), e.end());
+    auto first_pos = std::find_if(terms.begin(), terms.end(), [](const ex& x) { return !negative_term(x); });
+    if (first_pos != terms.end()) std::rotate(terms.begin(), first_pos, first_pos + 1);
     std::string s;
-    for (size_t i = 0; i < e.nops(); ++i) {
-      const ex& term = e.op(i);
+    for (size_t i = 0; i < terms.size(); ++i) {
+      const ex& term = terms[i];
       if (negative_term(term)) s += (i ? " - " : "-") + print(-term, kProduct);
       else s += (i ? " + " : "") + print(term, kSum);
     }

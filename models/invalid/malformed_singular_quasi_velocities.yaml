@@ -1,0 +1,10 @@
+# must fail: the quasi-velocity v repeats the constraint direction, so a is singular
+name: sled
+coordinates: [x, y, phi]
+parameters: {m: 1, I: 1}
+kinetic_energy: "m/2*(x'^2 + y'^2) + I/2*phi'^2"
+constraints:
+  - "-sin(phi)*x' + cos(phi)*y'"
+quasi_velocities:
+  v: "sin(phi)*x' - cos(phi)*y'"
+  w: "phi'"

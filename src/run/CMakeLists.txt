@@ -1,0 +1,23 @@
+# maggi_run: compile an emitted header into a shared object, load it, integrate scenes
+# (Boost.Odeint), work-precision. The CLI links it for `simulate` and `work-precision`.
+find_package(Boost 1.66 REQUIRED)  # header-only: Odeint, uBLAS (rosenbrock4), Math (quadrature)
+
+add_library(maggi_run STATIC
+  compiled_model.cpp
+  free_sled.cpp
+  integrate.cpp
+  model_source.cpp
+  report.cpp
+  scene.cpp
+  session.cpp
+  simulate.cpp
+  time_function.cpp
+  work_precision.cpp)
+# headers are included as "run/..." like the stages' ("driver/...")
+target_include_directories(maggi_run PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(maggi_run PUBLIC maggi_core PRIVATE Boost::headers CLI11::CLI11 fmt::fmt
+                      yaml-cpp Eigen3::Eigen ${CMAKE_DL_LIBS})
+maggi_warnings(maggi_run)
+# Boost 1.74's uBLAS (needed by odeint's rosenbrock4) calls std::allocator::construct, removed in
+# C++20: this one file is compiled as C++17 (its interface, integrate.hpp, is plain C++17).
+set_source_files_properties(integrate.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")

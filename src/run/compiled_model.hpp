@@ -1,0 +1,74 @@
+// An emitted header compiled into a shared object and loaded: a C-ABI shim wraps NAME::rhs etc.
+// (through the *_from_array helpers) for double and long double; the object is cached under a
+// hash of (emitted code + shim + compiler + flags) so an unchanged model is compiled once.
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace maggi::run {
+
+// Kernel entry points of one scalar type S; p, u are arrays in parameter_names/input_names order.
+template <class S> struct Kernels {
+  using Vector = void (*)(S t, const S* x, const S* p, const S* u, S* out);
+  Vector rhs = nullptr;                   // xdot (n_state)
+  Vector reactions = nullptr;             // lambda (n_constraints)
+  Vector kinematics = nullptr;            // qdot (n_coordinates)
+  Vector constraint_residuals = nullptr;  // a qdot + a_t (n_constraints)
+  Vector jacobian = nullptr;              // d(xdot)/dx, row-major (n_state x n_state)
+  S (*kinetic_energy)(S t, const S* x, const S* p, const S* u) = nullptr;
+};
+
+struct CompiledModel {
+  std::string name;  // the header's namespace
+  int n_coordinates = 0, n_constraints = 0, n_speeds = 0, n_state = 0, n_parameters = 0,
+      n_inputs = 0;
+  std::vector<std::string> state_names, parameter_names, input_names, reaction_names;
+  std::vector<double> default_parameters, default_inputs;  // the structs' member initializers
+  bool analytic_jacobian = false;  // the header's jacobian (else the shim's central differences)
+  Kernels<double> f64;
+  Kernels<long double> f80;
+  std::string library_path;
+
+  template <class S> const Kernels<S>& kernels() const {
+    if constexpr (sizeof(S) == sizeof(double)) return f64;
+    else return f80;
+  }
+  int index_of_state(const std::string& n) const;      // -1 if absent
+  int index_of_parameter(const std::string& n) const;  // -1 if absent
+  int index_of_input(const std::string& n) const;      // -1 if absent
+};
+
+struct BuildOptions {
+  std::string cache_dir;               // MAGGI_CACHE_DIR, else $XDG_CACHE_HOME/maggi-gen, else ~/.cache/maggi-gen
+  std::string compiler;                // MAGGI_CXX, else c++
+  std::vector<std::string> flags;      // -std=c++20 -O2 -fPIC -shared -I/usr/include/eigen3
+  static BuildOptions defaults();
+  std::string command_line() const;    // compiler and flags, for summaries
+};
+
+struct BuildInfo {
+  bool cache_hit = false;
+  double seconds = 0;      // compile (0 on a hit) + load
+  std::string directory;   // cache entry: model.hpp, shim.cpp, model.so, build.log
+};
+
+// FNV-1a (64 bit): stable across builds and platforms, for cache keys.
+std::uint64_t content_hash(std::string_view s, std::uint64_t seed = 1469598103934665603ULL);
+
+// MAGGI_CACHE_DIR, else $XDG_CACHE_HOME/maggi-gen, else ~/.cache/maggi-gen.
+std::string default_cache_dir();
+
+// The C-ABI shim for a header whose namespace is `name` (it #includes "model.hpp").
+std::string generate_shim(const std::string& name);
+
+// Compile (or reuse) and dlopen. nullptr on failure with a message in *error (compiler output
+// included). Loaded objects stay loaded for the life of the process.
+std::shared_ptr<const CompiledModel> build_model(const std::string& header_text,
+                                                 const std::string& name,
+                                                 const BuildOptions& options, BuildInfo* info,
+                                                 std::string* error);
+
+}  // namespace maggi::run

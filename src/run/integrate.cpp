@@ -1,0 +1,316 @@
+#include "run/integrate.hpp"
+
+#ifndef BOOST_UBLAS_NDEBUG
+#define BOOST_UBLAS_NDEBUG 1
+#endif
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include <boost/numeric/odeint.hpp>
+#include <boost/numeric/odeint/stepper/rosenbrock4.hpp>
+#include <boost/numeric/odeint/stepper/rosenbrock4_controller.hpp>
+#include <boost/numeric/odeint/stepper/rosenbrock4_dense_output.hpp>
+#include <fmt/format.h>
+
+namespace maggi::run {
+
+namespace odeint = boost::numeric::odeint;
+namespace ublas = boost::numeric::ublas;
+
+namespace {
+
+// The model's kernels with this run's parameters and inputs, counting evaluations.
+template <class S> struct Evaluator {
+  const Problem& pb;
+  const Kernels<S>& k;
+  std::vector<S> p, u;
+  std::vector<S> fa, fb;  // workspace for df/dt
+  RunStats& stats;
+
+  Evaluator(const Problem& problem, RunStats& s)
+      : pb(problem), k(problem.model->kernels<S>()), p(problem.p.begin(), problem.p.end()),
+        u(problem.u.begin(), problem.u.end()), fa(std::size_t(problem.model->n_state)),
+        fb(fa.size()), stats(s) {}
+
+  void f(S t, const S* x, S* xdot) {
+    ++stats.rhs_evals;
+    pb.update_inputs(t, u.data());
+    k.rhs(t, x, p.data(), u.data(), xdot);
+  }
+  // J = d(xdot)/dx (row-major, the emitted analytic Jacobian); dfdt by central differences
+  // unless the problem is autonomous
+  void jac(S t, const S* x, S* J, S* dfdt) {
+    ++stats.jacobian_evals;
+    const int n = pb.model->n_state;
+    pb.update_inputs(t, u.data());
+    k.jacobian(t, x, p.data(), u.data(), J);
+    if (pb.autonomous) {
+      std::fill(dfdt, dfdt + n, S(0));
+      return;
+    }
+    const S h = std::cbrt(std::numeric_limits<S>::epsilon()) * std::max(S(1), std::abs(t));
+    f(t + h, x, fa.data());
+    f(t - h, x, fb.data());
+    for (int i = 0; i < n; ++i) dfdt[i] = (fa[std::size_t(i)] - fb[std::size_t(i)]) / (2 * h);
+  }
+};
+
+template <class S, class State> struct OdeSystem {
+  Evaluator<S>* e;
+  void operator()(const State& x, State& dxdt, S t) const { e->f(t, &x[0], &dxdt[0]); }
+};
+
+template <class S> struct OdeJacobian {
+  Evaluator<S>* e;
+  void operator()(const ublas::vector<S>& x, ublas::matrix<S>& J, const S& t,
+                  ublas::vector<S>& dfdt) const {
+    // ublas::matrix is row-major with contiguous storage
+    e->jac(t, &x[0], &J.data()[0], &dfdt[0]);
+  }
+};
+
+// Records states on the grid, reports progress, stops on non-finite values.
+template <class S> struct Recorder {
+  Trajectory<S>& out;
+  const RunSettings& rs;
+  std::size_t k = 0;
+  template <class State> void operator()(const State& x, S t) {
+    S* r = out.row(k);
+    out.t[k] = t;
+    for (int i = 0; i < out.n_state; ++i) {
+      r[i] = x[std::size_t(i)];
+      if (!std::isfinite(r[i]))
+        throw IntegrationError(fmt::format("the solution is no longer finite at t = {:.6g} "
+                                           "(unstable step size or a singular model)", double(t)),
+                               double(t));
+    }
+    ++k;
+    if (rs.progress) rs.progress(double(t));
+  }
+};
+
+template <class S> S time_tolerance(S t) {
+  return 64 * std::numeric_limits<S>::epsilon() * std::max(S(1), std::abs(t));
+}
+
+void check_steps(long steps, const RunSettings& rs, double t) {
+  if (steps > rs.max_steps)
+    throw IntegrationError(fmt::format("step limit ({}) reached at t = {:.6g}; the problem may be "
+                                       "stiff (try rosenbrock4) or max_steps too small",
+                                       rs.max_steps, t),
+                           t);
+}
+
+// Hairer, Norsett & Wanner I, Sec. II.4: a first step from the scale of x0, f0 and f'.
+template <class S, class State, class Sys>
+S initial_step(Sys& sys, const State& x0, S t0, S t_end, const RunSettings& rs) {
+  const std::size_t n = x0.size();
+  State f0 = x0, x1 = x0, f1 = x0;
+  sys(x0, f0, t0);
+  S d0 = 0, d1 = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const S sc = S(rs.atol) + S(rs.rtol) * std::abs(x0[i]);
+    d0 += (x0[i] / sc) * (x0[i] / sc);
+    d1 += (f0[i] / sc) * (f0[i] / sc);
+  }
+  d0 = std::sqrt(d0 / S(n)), d1 = std::sqrt(d1 / S(n));
+  const S h0 = (d0 < S(1e-5) || d1 < S(1e-5)) ? S(1e-6) : S(0.01) * d0 / d1;
+  for (std::size_t i = 0; i < n; ++i) x1[i] = x0[i] + h0 * f0[i];
+  sys(x1, f1, t0 + h0);
+  S d2 = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const S sc = S(rs.atol) + S(rs.rtol) * std::abs(x0[i]);
+    d2 += ((f1[i] - f0[i]) / sc) * ((f1[i] - f0[i]) / sc);
+  }
+  d2 = std::sqrt(d2 / S(n)) / h0;
+  const S dm = std::max(d1, d2);
+  const S h1 = dm <= S(1e-15) ? std::max(S(1e-6), h0 * S(1e-3))
+                              : std::pow(S(0.01) / dm, S(1) / S((order_of(rs.method) ? order_of(rs.method) : 8) + 1));
+  return std::min({S(100) * h0, h1, t_end - t0});
+}
+
+// Fixed steps: each output interval cut into equal steps no longer than rs.step.
+template <class S, class Stepper, class Sys, class State>
+void run_fixed(Stepper& st, Sys sys, State& x, const std::vector<S>& times, Recorder<S>& rec,
+               RunStats& stats, const RunSettings& rs) {
+  rec(x, times[0]);
+  for (std::size_t k = 1; k < times.size(); ++k) {
+    const S a = times[k - 1], len = times[k] - a;
+    const long n = std::max(1L, long(std::ceil(double(len / S(rs.step)) - 1e-9)));
+    const S h = len / S(n);
+    for (long j = 0; j < n; ++j) st.do_step(sys, x, a + S(j) * h, h);
+    stats.steps += n;
+    check_steps(stats.steps, rs, double(times[k]));
+    rec(x, times[k]);
+  }
+}
+
+// Error-controlled steps that land on every output time.
+template <class S, class Stepper, class Sys, class State>
+void run_controlled(Stepper& st, Sys sys, State& x, const std::vector<S>& times, Recorder<S>& rec,
+                    RunStats& stats, const RunSettings& rs, S dt) {
+  stats.rejected = 0;
+  S t = times[0];
+  rec(x, t);
+  for (std::size_t k = 1; k < times.size(); ++k) {
+    const S t_next = times[k];
+    while (t_next - t > time_tolerance(t_next)) {
+      const bool cut = dt >= t_next - t;
+      S h = cut ? t_next - t : dt;
+      if (st.try_step(sys, x, t, h) == odeint::success) {
+        ++stats.steps;
+        dt = cut ? std::max(dt, h) : h;
+        check_steps(stats.steps, rs, double(t));
+      } else {
+        ++stats.rejected;
+        dt = h;
+        if (dt < time_tolerance(t))
+          throw IntegrationError(fmt::format("step size underflow at t = {:.6g}", double(t)), double(t));
+      }
+    }
+    t = t_next;
+    rec(x, t);
+  }
+}
+
+// Dense output: free steps, states interpolated at the output times; the last step ends on t_end.
+template <class S, class Stepper, class Sys, class State>
+void run_dense(Stepper& st, Sys sys, State& x, const std::vector<S>& times, Recorder<S>& rec,
+               RunStats& stats, const RunSettings& rs, S dt) {
+  const S t_last = times.back();
+  st.initialize(x, times[0], dt);
+  rec(x, times[0]);
+  std::size_t k = 1;
+  while (k < times.size()) {
+    while (k < times.size() && times[k] <= st.current_time() + time_tolerance(times[k])) {
+      st.calc_state(times[k], x);
+      rec(x, times[k]);
+      ++k;
+    }
+    if (k == times.size()) break;
+    if (st.current_time() + st.current_time_step() > t_last)
+      st.initialize(st.current_state(), st.current_time(), t_last - st.current_time());
+    st.do_step(sys);
+    ++stats.steps;
+    check_steps(stats.steps, rs, double(st.current_time()));
+    if (st.current_time_step() < time_tolerance(st.current_time()))
+      throw IntegrationError(fmt::format("step size underflow at t = {:.6g}", double(st.current_time())),
+                             double(st.current_time()));
+  }
+}
+
+template <class S, class State>
+void explicit_method(Evaluator<S>& ev, const RunSettings& rs, State& x, const std::vector<S>& times,
+                     Recorder<S>& rec, RunStats& stats) {
+  using Sys = OdeSystem<S, State>;
+  Sys sys{&ev};
+  const auto dt0 = [&] { return initial_step<S>(sys, x, times.front(), times.back(), rs); };
+  const S atol = S(rs.atol), rtol = S(rs.rtol);
+  switch (rs.method) {
+    case Method::rk4: {
+      odeint::runge_kutta4<State, S, State, S> st;
+      run_fixed(st, sys, x, times, rec, stats, rs);
+      return;
+    }
+    case Method::dopri5: {
+      using Dopri = odeint::runge_kutta_dopri5<State, S, State, S>;
+      if (rs.step > 0) {
+        Dopri st;
+        run_fixed(st, sys, x, times, rec, stats, rs);
+      } else if (rs.dense) {
+        auto st = odeint::make_dense_output(atol, rtol, Dopri());
+        run_dense(st, sys, x, times, rec, stats, rs, dt0());
+      } else {
+        auto st = odeint::make_controlled(atol, rtol, Dopri());
+        run_controlled(st, sys, x, times, rec, stats, rs, dt0());
+      }
+      return;
+    }
+    case Method::rkf78: {
+      using Rkf = odeint::runge_kutta_fehlberg78<State, S, State, S>;
+      if (rs.step > 0) {
+        Rkf st;
+        run_fixed(st, sys, x, times, rec, stats, rs);
+      } else {
+        auto st = odeint::make_controlled(atol, rtol, Rkf());
+        run_controlled(st, sys, x, times, rec, stats, rs, dt0());
+      }
+      return;
+    }
+    case Method::bulirsch_stoer: {
+      if (rs.step > 0) throw IntegrationError("bulirsch_stoer has no fixed-step mode", double(times.front()));
+      if (rs.dense) {
+        odeint::bulirsch_stoer_dense_out<State, S, State, S> st(atol, rtol);
+        run_dense(st, sys, x, times, rec, stats, rs, dt0());
+      } else {
+        odeint::bulirsch_stoer<State, S, State, S> st(atol, rtol);
+        run_controlled(st, sys, x, times, rec, stats, rs, dt0());
+      }
+      return;
+    }
+    case Method::rosenbrock4: break;
+  }
+}
+
+template <class S>
+void rosenbrock_method(Evaluator<S>& ev, const RunSettings& rs, ublas::vector<S>& x,
+                       const std::vector<S>& times, Recorder<S>& rec, RunStats& stats) {
+  using State = ublas::vector<S>;
+  OdeSystem<S, State> sys{&ev};
+  auto system = std::make_pair(sys, OdeJacobian<S>{&ev});
+  const S atol = S(rs.atol), rtol = S(rs.rtol);
+  using Ros = odeint::rosenbrock4<S>;
+  if (rs.step > 0) {
+    Ros st;
+    run_fixed(st, system, x, times, rec, stats, rs);
+    return;
+  }
+  const S dt = initial_step<S>(sys, x, times.front(), times.back(), rs);
+  if (rs.dense) {
+    odeint::rosenbrock4_dense_output<odeint::rosenbrock4_controller<Ros>> st(
+        odeint::rosenbrock4_controller<Ros>(atol, rtol));
+    run_dense(st, system, x, times, rec, stats, rs, dt);
+  } else {
+    odeint::rosenbrock4_controller<Ros> st(atol, rtol);
+    run_controlled(st, system, x, times, rec, stats, rs, dt);
+  }
+}
+
+}  // namespace
+
+template <class S>
+RunStats integrate(const Problem& pb, const RunSettings& rs, Trajectory<S>& out) {
+  const int n = pb.model->n_state;
+  const std::size_t nt = pb.times.size();
+  out.n_state = n;
+  out.t.resize(nt);
+  out.x.resize(nt * std::size_t(n));
+  // the grid and the initial state in S (the double values, so both precisions solve one problem)
+  std::vector<S> times(pb.times.begin(), pb.times.end());
+  RunStats stats;
+  Evaluator<S> ev(pb, stats);
+  Recorder<S> rec{out, rs};
+  if (rs.method == Method::rk4 && !(rs.step > 0))
+    throw IntegrationError("rk4 needs a fixed step size", pb.t0());
+
+  const auto start = std::chrono::steady_clock::now();
+  if (rs.method == Method::rosenbrock4) {
+    ublas::vector<S> x(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i) x[std::size_t(i)] = S(pb.x0[std::size_t(i)]);
+    rosenbrock_method(ev, rs, x, times, rec, stats);
+  } else {
+    std::vector<S> x(pb.x0.begin(), pb.x0.end());
+    explicit_method(ev, rs, x, times, rec, stats);
+  }
+  stats.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return stats;
+}
+
+template RunStats integrate<double>(const Problem&, const RunSettings&, Trajectory<double>&);
+template RunStats integrate<long double>(const Problem&, const RunSettings&,
+                                         Trajectory<long double>&);
+
+}  // namespace maggi::run

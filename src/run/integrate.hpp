@@ -1,0 +1,62 @@
+// Integrate a bound Problem with one of the Boost.Odeint methods, in double or long double,
+// sampling the state on the problem's output grid. The trajectory is sized once; stepping
+// allocates nothing beyond the steppers' own one-time resize.
+#pragma once
+#include <functional>
+#include <stdexcept>
+#include <vector>
+
+#include "run/scene.hpp"
+
+namespace maggi::run {
+
+struct RunSettings {
+  Method method = Method::dopri5;
+  double rtol = 1e-8, atol = 1e-11;
+  double step = 0;             // > 0: fixed steps of at most this size (any method)
+  long max_steps = 20'000'000;
+  bool dense = true;           // dopri5/rosenbrock4: dense output (else step onto each output time)
+  std::function<void(double t)> progress;  // called at each output time; may be empty
+
+  static RunSettings from(const IntegratorSpec& s) {
+    RunSettings r;
+    r.method = s.method, r.rtol = s.rtol, r.atol = s.atol, r.step = s.step, r.max_steps = s.max_steps;
+    return r;
+  }
+};
+
+struct RunStats {
+  long steps = 0;           // accepted steps
+  long rejected = -1;       // rejected steps (-1: not visible, e.g. inside dense output)
+  long rhs_evals = 0;
+  long jacobian_evals = 0;
+  double wall_s = 0;
+};
+
+// States on the output grid: row k holds x(t[k]) (n_state values).
+template <class S> struct Trajectory {
+  int n_state = 0;
+  std::vector<S> t;
+  std::vector<S> x;  // (t.size() x n_state), row-major
+  const S* row(std::size_t k) const { return x.data() + k * std::size_t(n_state); }
+  S* row(std::size_t k) { return x.data() + k * std::size_t(n_state); }
+};
+
+class IntegrationError : public std::runtime_error {
+ public:
+  IntegrationError(const std::string& what, double t) : std::runtime_error(what), t_(t) {}
+  double time() const { return t_; }
+
+ private:
+  double t_;
+};
+
+// Throws IntegrationError (step limit, step-size underflow, non-finite state).
+template <class S>
+RunStats integrate(const Problem& problem, const RunSettings& settings, Trajectory<S>& out);
+
+extern template RunStats integrate<double>(const Problem&, const RunSettings&, Trajectory<double>&);
+extern template RunStats integrate<long double>(const Problem&, const RunSettings&,
+                                                Trajectory<long double>&);
+
+}  // namespace maggi::run

@@ -1,0 +1,55 @@
+// What a run shows: output columns named after the model's symbols, CSV, hand-written SVG plots,
+// a progress bar on a terminal.
+#pragma once
+#include <chrono>
+#include <string>
+#include <vector>
+
+#include "run/integrate.hpp"
+
+namespace maggi::run {
+
+// Table of outputs on the grid: t, the states, reactions, energy (T), residual_1..m.
+struct Columns {
+  std::vector<std::string> names;
+  std::vector<double> values;  // (rows x names.size()), row-major
+  std::size_t rows() const { return names.empty() ? 0 : values.size() / names.size(); }
+  double at(std::size_t r, std::size_t c) const { return values[r * names.size() + c]; }
+};
+
+Columns output_columns(const Problem& pb, const Trajectory<double>& tr, const Outputs& what);
+
+// Kinetic energy and max |constraint residual| along a trajectory (any precision).
+template <class S> std::vector<double> energies(const Problem& pb, const Trajectory<S>& tr);
+template <class S> double max_residual(const Problem& pb, const Trajectory<S>& tr);
+
+bool write_csv(const std::string& path, const Columns& c);
+// One panel per column (t excluded) against t.
+bool write_time_plot(const std::string& path, const Columns& c, const std::string& title);
+
+struct Series {
+  std::string label;
+  std::vector<double> x, y;  // plotted as log10
+};
+// Log-log lines (work-precision): x axis wall time, y axis error.
+bool write_loglog_plot(const std::string& path, const std::vector<Series>& series,
+                       const std::string& title, const std::string& xlabel,
+                       const std::string& ylabel);
+
+// A bar on stderr, drawn only when stderr is a terminal and the run has taken over ~1 s.
+class ProgressBar {
+ public:
+  ProgressBar(double t0, double t1, std::string label);
+  ~ProgressBar();
+  void update(double t);
+  void finish();
+
+ private:
+  double t0_, t1_;
+  std::string label_;
+  bool tty_;
+  bool shown_ = false;
+  std::chrono::steady_clock::time_point start_, last_;
+};
+
+}  // namespace maggi::run

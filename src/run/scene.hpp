@@ -1,0 +1,92 @@
+// A scene: which model to run, with which parameters, inputs, initial state, time span, outputs
+// and integrator. load_scene reads and checks the YAML on its own; bind_scene checks it against
+// the compiled model (names, missing values, consistency of initial velocities) -> Problem.
+#pragma once
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "diag/diagnostics.hpp"
+#include "run/compiled_model.hpp"
+#include "run/time_function.hpp"
+
+namespace maggi::run {
+
+enum class Method { rk4, dopri5, rkf78, bulirsch_stoer, rosenbrock4 };
+inline constexpr Method kAllMethods[] = {Method::rk4, Method::dopri5, Method::rkf78,
+                                         Method::bulirsch_stoer, Method::rosenbrock4};
+const char* name_of(Method m);
+std::optional<Method> method_from_name(const std::string& name);
+int order_of(Method m);           // order of the propagated solution; 0: variable (bulirsch_stoer)
+bool is_adaptive_only(Method m);  // false: rk4 has no error estimate
+
+struct IntegratorSpec {
+  Method method = Method::dopri5;
+  double rtol = 1e-8;
+  double atol = 1e-11;
+  double step = 0;  // > 0: fixed step (rounded down to divide the output interval); rk4 needs it
+  long max_steps = 20'000'000;
+};
+
+struct Outputs {
+  bool state = true, reactions = false, energy = false, residuals = false;
+};
+
+struct NamedValue {
+  std::string name;
+  double value = 0;
+  SourceLoc at;
+};
+
+struct InputSpec {
+  std::string name;
+  TimeFunction f;
+  SourceLoc at;
+};
+
+struct WorkPrecisionSpec {
+  std::vector<Method> methods{std::begin(kAllMethods), std::end(kAllMethods)};
+  std::vector<double> rtols;        // adaptive sweep; default 1e-3 .. 1e-13
+  double atol_ratio = 1e-3;         // atol = atol_ratio * rtol (as the SciPy baseline)
+  std::vector<int> steps_per_output;  // fixed-step sweep; default 1, 2, 4, ..., 512
+  int repeats = 5;
+  IntegratorSpec reference{Method::rkf78, 1e-17, 1e-17, 0, 200'000'000};  // run in long double
+};
+
+struct Scene {
+  std::string path;
+  std::string model_path;  // resolved relative to the scene file
+  SourceLoc at, model_at, initial_at, velocities_at, integrator_at, analytic_at;
+  std::vector<NamedValue> parameters, initial, velocities;  // velocities: "q'" -> value
+  std::vector<InputSpec> inputs;
+  double t_start = 0, t_end = 0, output_interval = 0;
+  Outputs outputs;
+  IntegratorSpec integrator;
+  std::string analytic;  // "" or "free_sled"
+  WorkPrecisionSpec work_precision;
+};
+
+std::optional<Scene> load_scene(const std::string& path, Diagnostics& diags);
+
+// A scene checked against its model: everything the integrators need, in the model's order.
+struct Problem {
+  std::shared_ptr<const CompiledModel> model;
+  std::vector<double> p;        // n_parameters
+  std::vector<double> u;        // n_inputs at t_start (constants stay)
+  std::vector<std::pair<int, TimeFunction>> time_inputs;  // input index -> u(t)
+  std::vector<double> x0;       // n_state
+  std::vector<double> times;    // output grid t_start, t_start + dt, ..., t_end
+  bool autonomous = true;       // xdot does not depend on t (then the Jacobian's df/dt = 0)
+
+  template <class S> void update_inputs(S t, S* u_out) const {
+    for (const auto& [i, f] : time_inputs) u_out[i] = f(t);
+  }
+  double t0() const { return times.front(); }
+  double t_end() const { return times.back(); }
+};
+
+std::optional<Problem> bind_scene(const Scene& scene, std::shared_ptr<const CompiledModel> model,
+                                  Diagnostics& diags);
+
+}  // namespace maggi::run

@@ -1,0 +1,129 @@
+// maggi-gen simulate SCENE.yaml [-o FILE.csv] [--plot FILE.svg]
+#include <cmath>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include "run/commands.hpp"
+#include "run/integrate.hpp"
+#include "run/report.hpp"
+#include "run/session.hpp"
+
+namespace maggi::run {
+
+namespace {
+
+std::string describe(const RunSettings& rs) {
+  if (rs.step > 0) return fmt::format("{}, fixed step <= {:g}", name_of(rs.method), rs.step);
+  const char* how = rs.method == Method::rkf78 ? "steps onto each output time" : "dense output";
+  return fmt::format("{}, rtol {:g}, atol {:g} ({})", name_of(rs.method), rs.rtol, rs.atol, how);
+}
+
+}  // namespace
+
+int simulate_main(int argc, char** argv) {
+  CLI::App app{"Integrate a scene: compile the model's emitted header, run it, write CSV and a plot",
+               argc > 0 ? argv[0] : "simulate"};
+  SessionRequest req;
+  std::string csv_path, plot_path, method;
+  double rtol = 0, atol = 0, step = -1, t_end = 0;
+  bool quiet = false;
+  app.add_option("scene", req.scene_path, "scene file (YAML)")->required();
+  app.add_option("-o,--output", csv_path, "write the outputs as CSV");
+  app.add_option("--plot", plot_path, "write an SVG plot of the outputs");
+  app.add_option("--method", method, "override the scene's integrator: rk4, dopri5, rkf78, bulirsch_stoer, rosenbrock4");
+  app.add_option("--rtol", rtol, "override the relative tolerance");
+  app.add_option("--atol", atol, "override the absolute tolerance");
+  app.add_option("--step", step, "fixed step size (0: adaptive)");
+  app.add_option("--t-end", t_end, "override the end time");
+  app.add_option("--header", req.header_path, "use this emitted header instead of running the pipeline");
+  app.add_flag("-q,--quiet", quiet, "no summary");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? kOk : kUsage;
+  }
+
+  int code = kOk;
+  auto session = open_session(req, &code);
+  if (!session) return code;
+  Scene& sc = session->scene;
+  Problem& pb = session->problem;
+
+  RunSettings rs = RunSettings::from(sc.integrator);
+  if (!method.empty()) {
+    auto m = method_from_name(method);
+    if (!m) {
+      std::cerr << "error: unknown method '" << method << "'\n  hint: methods: rk4, dopri5, rkf78, bulirsch_stoer, rosenbrock4\n";
+      return kUsage;
+    }
+    rs.method = *m;
+  }
+  if (rtol > 0) rs.rtol = rtol;
+  if (atol > 0) rs.atol = atol;
+  if (step >= 0) rs.step = step;
+  if (rs.method == Method::rk4 && !(rs.step > 0)) {
+    std::cerr << sc.path << ": error: rk4 is a fixed-step method and needs a step size\n"
+              << "  hint: add step: under integrator: or pass --step\n";
+    return kUsage;
+  }
+  if (t_end > 0) {
+    while (pb.times.size() > 1 && pb.times.back() >= t_end) pb.times.pop_back();
+    pb.times.push_back(t_end);
+  }
+
+  ProgressBar bar(pb.t0(), pb.t_end(), "simulate");
+  rs.progress = [&bar](double t) { bar.update(t); };
+  Trajectory<double> tr;
+  RunStats st;
+  try {
+    st = integrate(pb, rs, tr);
+  } catch (const IntegrationError& e) {
+    bar.finish();
+    std::cerr << sc.path << ": error: integration failed: " << e.what() << "\n"
+              << "  hint: tighten the tolerances, reduce the step, or use rosenbrock4 for stiff scenes\n";
+    return kIntegrationFailed;
+  }
+  bar.finish();
+
+  const Columns cols = output_columns(pb, tr, sc.outputs);
+  if (!csv_path.empty() && !write_csv(csv_path, cols)) {
+    std::cerr << csv_path << ": error: cannot write the CSV file\n";
+    return kBadInput;
+  }
+  if (!plot_path.empty() && !write_time_plot(plot_path, cols, fmt::format("{}: {}", pb.model->name, sc.path))) {
+    std::cerr << plot_path << ": error: cannot write the plot\n";
+    return kBadInput;
+  }
+  if (quiet) return kOk;
+
+  const CompiledModel& m = *pb.model;
+  const auto E = energies(pb, tr);
+  double drift = 0;
+  for (double e : E) drift = std::max(drift, std::abs(e - E.front()));
+  std::string final_state;
+  for (int i = 0; i < m.n_state; ++i)
+    final_state += fmt::format("{}{} = {:.10g}", i ? ", " : "", m.state_names[std::size_t(i)], tr.row(tr.t.size() - 1)[i]);
+  fmt::print("simulate {} (model {}, {} states)\n", sc.path, m.name, m.n_state);
+  fmt::print("  model     {} {} ({:.2f} s)\n", session->build.cache_hit ? "cached" : "compiled",
+             session->build.directory, session->build.seconds);
+  fmt::print("  compiler  {}\n", session->build_options.command_line());
+  if (rs.method == Method::rosenbrock4)
+    fmt::print("  jacobian  {}\n", m.analytic_jacobian ? "the emitted analytic jacobian"
+                                                          : "central differences of rhs (the header has no jacobian)");
+  fmt::print("  method    {}\n", describe(rs));
+  fmt::print("  span      t = {:g} .. {:g}, {} outputs\n", pb.t0(), pb.t_end(), tr.t.size());
+  fmt::print("  work      {} steps{}, {} rhs evaluations, {} jacobians, {:.3f} ms\n", st.steps,
+             st.rejected >= 0 ? fmt::format(" ({} rejected)", st.rejected) : "", st.rhs_evals,
+             st.jacobian_evals, st.wall_s * 1e3);
+  fmt::print("  final     {}\n", final_state);
+  fmt::print("  energy    T(0) = {:.12g}, T(end) = {:.12g}, max |T - T(0)| = {:.3g}\n", E.front(), E.back(), drift);
+  fmt::print("  residual  max |constraint residual| = {:.3g}\n", max_residual(pb, tr));
+  if (!csv_path.empty()) fmt::print("  wrote     {} ({} rows: {})\n", csv_path, cols.rows(), fmt::format("{}", fmt::join(cols.names, ",")));
+  if (!plot_path.empty()) fmt::print("  wrote     {}\n", plot_path);
+  return kOk;
+}
+
+}  // namespace maggi::run

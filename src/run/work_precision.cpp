@@ -1,0 +1,244 @@
+// maggi-gen work-precision SCENE.yaml [-o DIR]
+#include "run/work_precision.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <limits>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "run/commands.hpp"
+#include "run/free_sled.hpp"
+#include "run/report.hpp"
+#include "run/session.hpp"
+
+namespace maggi::run {
+
+Reference make_reference(const Scene& sc, const Problem& pb, std::string* why) {
+  Reference ref;
+  ref.n_state = pb.model->n_state;
+  const auto start = std::chrono::steady_clock::now();
+  if (sc.analytic == "free_sled") {
+    auto sled = free_sled_from(pb, why);
+    if (!sled) return ref;
+    ref.x = free_sled_solution(*sled, pb.times);
+    ref.kind = "analytic free_sled (closed form, long double quadrature)";
+    Trajectory<long double> tr{ref.n_state, {pb.times.begin(), pb.times.end()}, ref.x};
+    ref.energy = energies(pb, tr);
+  } else {
+    RunSettings rs = RunSettings::from(sc.work_precision.reference);
+    rs.dense = false;  // step onto every output time: no interpolation error in the reference
+    Trajectory<long double> tr;
+    ref.stats = integrate(pb, rs, tr);
+    ref.x = tr.x;
+    ref.energy = energies(pb, tr);
+    ref.kind = fmt::format("long double {} rtol {:g} atol {:g}", name_of(rs.method), rs.rtol, rs.atol);
+  }
+  ref.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return ref;
+}
+
+Accuracy compare(const Problem& pb, const Trajectory<double>& tr, const Reference& ref) {
+  Accuracy a;
+  const std::size_t n = std::size_t(ref.n_state), nt = tr.t.size();
+  for (std::size_t k = 0; k < nt; ++k)
+    for (std::size_t i = 0; i < n; ++i) {
+      const double e = double(std::abs((long double)tr.row(k)[i] - ref.x[k * n + i]));
+      a.max_error = std::max(a.max_error, e);
+      if (k + 1 == nt) a.final_error = std::max(a.final_error, e);
+    }
+  a.residual = max_residual(pb, tr);
+  const auto E = energies(pb, tr);
+  for (std::size_t k = 0; k < nt; ++k) a.energy_drift = std::max(a.energy_drift, std::abs(E[k] - ref.energy[k]));
+  return a;
+}
+
+namespace {
+
+std::vector<RunSettings> settings_for(const Scene& sc, Method m) {
+  std::vector<RunSettings> out;
+  const auto& wp = sc.work_precision;
+  if (m == Method::rk4) {
+    for (int k : wp.steps_per_output) {
+      RunSettings rs;
+      rs.method = m;
+      rs.step = sc.output_interval / k;
+      out.push_back(rs);
+    }
+  } else {
+    for (double r : wp.rtols) {
+      RunSettings rs;
+      rs.method = m;
+      rs.rtol = r;
+      rs.atol = r * wp.atol_ratio;
+      out.push_back(rs);
+    }
+  }
+  return out;
+}
+
+std::string setting_text(const WorkPrecisionRow& r) {
+  return r.step > 0 ? fmt::format("h={:.3g}", r.step) : fmt::format("rtol={:.0e}", r.rtol);
+}
+
+void print_row(const WorkPrecisionRow& r) {
+  fmt::print("{:<12} {:<11} {:>10.3e} {:>10.3e} {:>10.3f} {:>9} {:>7} {:>8} {:>9.2e} {:>9.2e}  {}\n",
+             name_of(r.method), setting_text(r), r.acc.max_error, r.acc.final_error, r.wall_s * 1e3,
+             r.stats.rhs_evals, r.stats.jacobian_evals, r.stats.steps, r.acc.residual,
+             r.acc.energy_drift, r.status);
+}
+
+}  // namespace
+
+std::vector<WorkPrecisionRow> sweep(const Scene& sc, const Problem& pb, const Reference& ref,
+                                    const SweepOptions& opt) {
+  std::vector<WorkPrecisionRow> rows;
+  Trajectory<double> tr;
+  for (Method m : opt.methods) {
+    for (RunSettings rs : settings_for(sc, m)) {
+      rs.max_steps = sc.integrator.max_steps;
+      WorkPrecisionRow row;
+      row.method = m, row.rtol = rs.step > 0 ? 0 : rs.rtol, row.atol = rs.step > 0 ? 0 : rs.atol;
+      row.step = rs.step;
+      std::vector<double> walls;
+      bool too_slow = false;
+      try {
+        for (int rep = 0; rep < opt.repeats; ++rep) {
+          row.stats = integrate(pb, rs, tr);
+          walls.push_back(row.stats.wall_s);
+          if (row.stats.wall_s > opt.max_seconds_per_run / 4) break;  // slow: one sample is enough
+        }
+        std::sort(walls.begin(), walls.end());
+        row.wall_s = walls[walls.size() / 2];
+        row.acc = compare(pb, tr, ref);
+        too_slow = row.wall_s > opt.max_seconds_per_run;
+      } catch (const IntegrationError& e) {
+        row.acc.max_error = row.acc.final_error = std::numeric_limits<double>::infinity();
+        row.status = fmt::format("failed: {}", e.what());
+      }
+      rows.push_back(row);
+      if (opt.verbose) print_row(row);
+      if (too_slow) break;  // tighter settings of this method cost more still
+    }
+  }
+  return rows;
+}
+
+double time_to_reach(const std::vector<WorkPrecisionRow>& rows, Method m, double level) {
+  double best = -1;
+  for (const auto& r : rows)
+    if (r.method == m && r.status == "ok" && r.acc.max_error <= level && (best < 0 || r.wall_s < best))
+      best = r.wall_s;
+  return best;
+}
+
+int work_precision_main(int argc, char** argv) {
+  CLI::App app{"Work-precision of every integrator on a scene against a reference solution",
+               argc > 0 ? argv[0] : "work-precision"};
+  SessionRequest req;
+  std::string out_dir, methods_text;
+  int repeats = 0;
+  app.add_option("scene", req.scene_path, "scene file (YAML)")->required();
+  app.add_option("-o,--output", out_dir, "write DIR/work-precision.csv and DIR/work-precision.svg");
+  app.add_option("--repeats", repeats, "timing repeats per setting (median; default: the scene's, else 5)");
+  app.add_option("--methods", methods_text, "comma-separated subset: rk4,dopri5,rkf78,bulirsch_stoer,rosenbrock4");
+  app.add_option("--header", req.header_path, "use this emitted header instead of running the pipeline");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? kOk : kUsage;
+  }
+  int code = kOk;
+  auto session = open_session(req, &code);
+  if (!session) return code;
+  const Scene& sc = session->scene;
+  const Problem& pb = session->problem;
+
+  SweepOptions opt;
+  opt.methods = sc.work_precision.methods;
+  opt.repeats = repeats > 0 ? repeats : sc.work_precision.repeats;
+  opt.verbose = true;
+  if (!methods_text.empty()) {
+    opt.methods.clear();
+    std::size_t i = 0;
+    while (i <= methods_text.size()) {
+      const std::size_t j = std::min(methods_text.find(',', i), methods_text.size());
+      const std::string name = methods_text.substr(i, j - i);
+      auto m = method_from_name(name);
+      if (!m) {
+        std::cerr << "error: unknown method '" << name << "'\n  hint: methods: rk4, dopri5, rkf78, bulirsch_stoer, rosenbrock4\n";
+        return kUsage;
+      }
+      opt.methods.push_back(*m);
+      i = j + 1;
+    }
+  }
+
+  Reference ref;
+  std::string why;
+  try {
+    ref = make_reference(sc, pb, &why);
+  } catch (const IntegrationError& e) {
+    std::cerr << sc.path << ": error: the reference run failed: " << e.what() << "\n"
+              << "  hint: set work_precision: {reference: {method: rosenbrock4, rtol: 1e-16, atol: 1e-16}} for stiff scenes\n";
+    return kIntegrationFailed;
+  }
+  if (ref.kind.empty()) {
+    std::cerr << format(Diagnostic{Severity::error, sc.analytic_at, "the closed form does not apply: " + why,
+                                   "drop analytic: to use a long-double reference run"})
+              << "\n";
+    return kBadInput;
+  }
+
+  fmt::print("work-precision {} (model {}, {} outputs, t = {:g} .. {:g})\n", sc.path, pb.model->name,
+             pb.times.size(), pb.t0(), pb.t_end());
+  fmt::print("  model      {} {} ({:.2f} s; {})\n", session->build.cache_hit ? "cached" : "compiled",
+             session->build.directory, session->build.seconds, session->build_options.command_line());
+  fmt::print("  reference  {} ({:.3f} s{})\n", ref.kind, ref.wall_s,
+             ref.stats.steps ? fmt::format(", {} steps", ref.stats.steps) : "");
+  fmt::print("  error = max |x - x_ref| over the grid and all states; wall = median of {} runs\n\n", opt.repeats);
+  fmt::print("{:<12} {:<11} {:>10} {:>10} {:>10} {:>9} {:>7} {:>8} {:>9} {:>9}  {}\n", "method", "setting",
+             "max_err", "final_err", "wall_ms", "rhs", "jac", "steps", "residual", "energy", "status");
+  const auto rows = sweep(sc, pb, ref, opt);
+
+  fmt::print("\ntime to reach a maximum error (ms, fastest setting per method):\n");
+  for (double level : {1e-4, 1e-8, 1e-12}) {
+    std::string line;
+    for (Method m : opt.methods) {
+      const double t = time_to_reach(rows, m, level);
+      line += fmt::format("  {} {}", name_of(m), t < 0 ? std::string("-") : fmt::format("{:.3f}", t * 1e3));
+    }
+    fmt::print("  {:.0e}:{}\n", level, line);
+  }
+
+  if (!out_dir.empty()) {
+    std::filesystem::create_directories(out_dir);
+    const std::string csv = out_dir + "/work-precision.csv", svg = out_dir + "/work-precision.svg";
+    std::ofstream out(csv);
+    out << "method,rtol,atol,step,max_error,final_error,wall_s,rhs_evals,jacobian_evals,steps,rejected,"
+           "residual,energy_drift,status\n";
+    for (const auto& r : rows)
+      out << fmt::format("{},{:g},{:g},{:.17g},{:.6e},{:.6e},{:.6e},{},{},{},{},{:.3e},{:.3e},{}\n", name_of(r.method),
+                         r.rtol, r.atol, r.step, r.acc.max_error, r.acc.final_error, r.wall_s, r.stats.rhs_evals,
+                         r.stats.jacobian_evals, r.stats.steps, r.stats.rejected, r.acc.residual,
+                         r.acc.energy_drift, r.status == "ok" ? "ok" : "failed");
+    std::vector<Series> series;
+    for (Method m : opt.methods) {
+      Series s{name_of(m), {}, {}};
+      for (const auto& r : rows)
+        if (r.method == m && r.status == "ok") s.x.push_back(r.wall_s), s.y.push_back(r.acc.max_error);
+      series.push_back(s);
+    }
+    write_loglog_plot(svg, series, fmt::format("work-precision: {} ({})", pb.model->name, sc.path),
+                      "wall time per run (s)", "max error over the grid");
+    fmt::print("\nwrote {} and {}\n", csv, svg);
+  }
+  return kOk;
+}
+
+}  // namespace maggi::run

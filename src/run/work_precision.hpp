@@ -1,0 +1,55 @@
+// Work-precision: each method over a sweep of tolerances (or step sizes) against a reference
+// trajectory -- the scene's closed form where it has one, else a long-double run at tolerance
+// 1e-17 by default (rkf78, or the scene's work_precision.reference).
+#pragma once
+#include <string>
+#include <vector>
+
+#include "run/integrate.hpp"
+
+namespace maggi::run {
+
+struct Reference {
+  std::string kind;            // "analytic free_sled" or "long double <method> rtol ..."
+  int n_state = 0;
+  std::vector<long double> x;  // (times x n_state), row-major, on the problem's grid
+  std::vector<double> energy;  // T along the reference
+  double wall_s = 0;
+  RunStats stats;
+};
+
+// Throws IntegrationError if the reference run fails; sets *why and returns an empty kind if the
+// scene's analytic solution does not apply.
+Reference make_reference(const Scene& sc, const Problem& pb, std::string* why);
+
+struct Accuracy {
+  double max_error = 0;    // max over the grid and all states of |x - x_ref|
+  double final_error = 0;  // max over the states at t_end
+  double residual = 0;     // max |constraint residual| along the run
+  double energy_drift = 0; // max |T - T_ref| (for a conservative scene: the drift of T)
+};
+Accuracy compare(const Problem& pb, const Trajectory<double>& tr, const Reference& ref);
+
+struct WorkPrecisionRow {
+  Method method{};
+  double rtol = 0, atol = 0, step = 0;  // step > 0 for fixed-step rows
+  Accuracy acc;
+  double wall_s = 0;                    // median over repeats
+  RunStats stats;
+  std::string status = "ok";            // or why the run failed
+};
+
+struct SweepOptions {
+  std::vector<Method> methods;
+  int repeats = 5;
+  double max_seconds_per_run = 5;  // stop tightening a method once one run takes longer
+  bool verbose = false;            // print each row as it finishes
+};
+
+std::vector<WorkPrecisionRow> sweep(const Scene& sc, const Problem& pb, const Reference& ref,
+                                    const SweepOptions& opt);
+
+// Fastest wall time (s) of a method whose max error is <= level; < 0 if none reached it.
+double time_to_reach(const std::vector<WorkPrecisionRow>& rows, Method m, double level);
+
+}  // namespace maggi::run

@@ -1,0 +1,56 @@
+#include "emitted_models.hpp"
+
+#include <stdexcept>
+
+#include "ntrailer_N1.hpp"
+#include "ntrailer_N16.hpp"
+#include "ntrailer_N4.hpp"
+#include "sled.hpp"
+#include "sled_dependent.hpp"
+
+namespace maggi::test {
+
+#define MAGGI_TEST_MODEL(NS, FILE)                                                                               \
+  EmittedModel {                                                                                                 \
+    #NS, FILE, NS::n_coordinates, NS::n_constraints, NS::n_speeds,                                               \
+        std::vector<std::string>(NS::state_names.begin(), NS::state_names.end()),                                \
+        std::vector<double>(NS::parameter_defaults.begin(), NS::parameter_defaults.end()),                       \
+        NS::n_inputs,                                                                                            \
+        [](double t, const double* x, const double* p, const double* u, double* xd) {                            \
+          NS::rhs(t, x, NS::parameters_from_array(p), NS::inputs_from_array(u), xd);                             \
+        },                                                                                                       \
+        [](double t, const double* x, const double* p, const double* u, double* l) {                             \
+          NS::reactions(t, x, NS::parameters_from_array(p), NS::inputs_from_array(u), l);                        \
+        },                                                                                                       \
+        [](long double t, const long double* x, const long double* p, const long double* u, long double* xd) {   \
+          NS::rhs<long double>(t, x, NS::parameters_from_array(p), NS::inputs_from_array(u), xd);                \
+        },                                                                                                       \
+        [](float t, const float* x, const float* p, const float* u, float* xd) {                                 \
+          NS::rhs<float>(t, x, NS::parameters_from_array(p), NS::inputs_from_array(u), xd);                      \
+        },                                                                                                       \
+        [](double t, const double* x, const double* p, const double* u) {                                        \
+          return NS::kinetic_energy<double>(t, x, NS::parameters_from_array(p), NS::inputs_from_array(u));       \
+        },                                                                                                       \
+        [](double t, const double* x, const double* p, const double* u, double* r) {                             \
+          NS::constraint_residuals<double>(t, x, NS::parameters_from_array(p), NS::inputs_from_array(u), r);     \
+        }                                                                                                        \
+  }
+
+const std::vector<EmittedModel>& emitted_models() {
+  static const std::vector<EmittedModel> models = {
+      MAGGI_TEST_MODEL(sled, "sled.yaml"),
+      MAGGI_TEST_MODEL(sled_dependent, "sled_dependent.yaml"),
+      MAGGI_TEST_MODEL(ntrailer_N1, "ntrailer/ntrailer_N1.yaml"),
+      MAGGI_TEST_MODEL(ntrailer_N4, "ntrailer/ntrailer_N4.yaml"),
+      MAGGI_TEST_MODEL(ntrailer_N16, "ntrailer/ntrailer_N16.yaml"),
+  };
+  return models;
+}
+
+const EmittedModel& emitted_model(const std::string& name) {
+  for (const auto& m : emitted_models())
+    if (m.name == name) return m;
+  throw std::invalid_argument("no emitted model " + name);
+}
+
+}  // namespace maggi::test

@@ -1,0 +1,27 @@
+// Type-erased access to the headers maggi-gen emitted at build time (tests/CMakeLists.txt), so the
+// tests can loop over models. emitted_models.cpp is the only translation unit that includes them,
+// and it is compiled with -Wall -Wextra -Wpedantic -Werror.
+#pragma once
+#include <string>
+#include <vector>
+
+namespace maggi::test {
+
+struct EmittedModel {
+  std::string name, model_file;
+  int n, m, k;
+  std::vector<std::string> state_names;
+  std::vector<double> parameter_defaults;
+  int n_inputs;
+  void (*rhs)(double t, const double* x, const double* p, const double* u, double* xdot);
+  void (*reactions)(double t, const double* x, const double* p, const double* u, double* lambda);
+  void (*rhs_long)(long double t, const long double* x, const long double* p, const long double* u, long double* xdot);
+  void (*rhs_float)(float t, const float* x, const float* p, const float* u, float* xdot);
+  double (*kinetic_energy)(double t, const double* x, const double* p, const double* u);
+  void (*constraint_residuals)(double t, const double* x, const double* p, const double* u, double* r);
+};
+
+const std::vector<EmittedModel>& emitted_models();
+const EmittedModel& emitted_model(const std::string& name);
+
+}  // namespace maggi::test

@@ -1,0 +1,71 @@
+// Every malformed model in models/invalid/ must fail with one error at the expected place, a hint,
+// and the model-error exit code; leftover diagnostics fail the test.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <sstream>
+
+#include "driver/pipeline.hpp"
+
+namespace {
+struct Expected {
+  const char* file;
+  int line, col;
+  const char* message;  // a substring of the message
+};
+
+const Expected kCases[] = {
+    {"malformed_yaml_syntax.yaml", 4, 15, "YAML syntax error"},
+    {"malformed_unknown_key.yaml", 4, 1, "unknown key 'kinetic_enrgy'"},
+    {"malformed_duplicate_name.yaml", 4, 20, "duplicate name 'x'"},
+    {"malformed_duplicate_key.yaml", 4, 1, "duplicate key 'coordinates'"},
+    {"malformed_undeclared_symbol.yaml", 5, 18, "symbol 'mass' is used but never declared"},
+    {"malformed_expression_syntax.yaml", 5, 30, "unexpected ')'"},
+    {"malformed_bad_identifier.yaml", 3, 18, "'class' is a reserved word"},
+    {"malformed_nonlinear_constraint.yaml", 7, 5, "not linear in the velocities"},
+    {"malformed_dependent_constraints.yaml", 8, 5, "constraints are dependent"},
+    {"malformed_singular_quasi_velocities.yaml", 9, 6, "leaves the matrix a singular"},
+    {"malformed_quasi_velocity_count.yaml", 8, 1, "n - m = 3 - 1 = 2 are needed"},
+    {"malformed_singular_pivot.yaml", 8, 1, "pivot block is singular"},
+};
+}  // namespace
+
+TEST_CASE("malformed models fail with file:line:col, a hint and exit code 1", "[parse][diagnostics]") {
+  for (const auto& c : kCases) {
+    std::string path = std::string(MAGGI_SOURCE_DIR) + "/models/invalid/" + c.file;
+    DYNAMIC_SECTION(c.file) {
+      maggi::Options opt;
+      opt.model = path;
+      opt.quiet = true;
+      std::ostringstream out;
+      maggi::Diagnostics diags;
+      int code = maggi::run_pipeline(opt, out, diags);
+      INFO(maggi::format(diags));
+      CHECK(code == maggi::kModelError);
+      REQUIRE(diags.all().size() == 1);
+      const auto& d = diags.all()[0];
+      CHECK(d.severity == maggi::Severity::error);
+      CHECK(d.loc.file == path);
+      CHECK(d.loc.line == c.line);
+      CHECK(d.loc.col == c.col);
+      CHECK(d.message.find(c.message) != std::string::npos);
+      CHECK_FALSE(d.hint.empty());
+      std::string formatted = maggi::format(d);
+      CHECK(formatted.rfind(path + ":" + std::to_string(c.line) + ":" + std::to_string(c.col) + ": error: ", 0) == 0);
+    }
+  }
+}
+
+TEST_CASE("the invalid-model table covers every file in models/invalid", "[parse][diagnostics]") {
+  namespace fs = std::filesystem;
+  size_t files = 0;
+  for (const auto& e : fs::directory_iterator(std::string(MAGGI_SOURCE_DIR) + "/models/invalid")) {
+    if (e.path().extension() != ".yaml") continue;
+    ++files;
+    bool listed = false;
+    for (const auto& c : kCases) listed = listed || e.path().filename() == c.file;
+    INFO(e.path().string());
+    CHECK(listed);
+  }
+  CHECK(files == std::size(kCases));
+}
