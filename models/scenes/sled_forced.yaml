@@ -1,0 +1,19 @@
+# The sleigh driven by time-dependent impressed forces (inputs are expressions in t): a push along
+# the inertial x axis switched off at t = 5 and a periodic steering torque. The initial speeds come
+# from coordinate rates (velocities:), which must satisfy the blade constraint.
+description: sleigh under a push along x (off at t = 5) and a periodic steering torque
+model: ../sled.yaml
+parameters: {m: 1.0, I: 0.4, s: 0.25}
+inputs:
+  X: "0.4*(1 - step(t - 5))"
+  Y: 0
+  M: "0.3*sin(2*t)"
+initial: {x: 0, y: 0, phi: 0}
+velocities: {"x'": 0.3, "y'": 0, "phi'": 0.5}
+t_end: 10
+output_interval: 0.05
+outputs: [state, reactions, energy, residuals]
+integrator: {method: dopri5, rtol: 1e-9, atol: 1e-12}
+work_precision:
+  methods: [rk4, dopri5, rkf78, bulirsch_stoer, rosenbrock4]
+  repeats: 3

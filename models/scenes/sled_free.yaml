@@ -1,0 +1,18 @@
+# The force-free Chaplygin sleigh of shared/anchors/scipy/README.md (the SciPy baseline's scene):
+# m = 1, I = 0.4 (about the contact point), s = 0.25; x = y = phi = 0, v = 0.3, w = 2 at t = 0;
+# t_end = 20, output every 0.1. It has a closed form (analytic: free_sled), the work-precision
+# reference.
+description: force-free Chaplygin sleigh, SciPy baseline scene
+model: ../sled.yaml
+parameters: {m: 1.0, I: 0.4, s: 0.25}
+inputs: {X: 0, Y: 0, M: 0}
+initial: {x: 0, y: 0, phi: 0, v: 0.3, w: 2.0}
+t_end: 20
+output_interval: 0.1
+outputs: [state, reactions, energy, residuals]
+integrator: {method: dopri5, rtol: 1e-10, atol: 1e-13}
+analytic: free_sled
+work_precision:
+  methods: [rk4, dopri5, rkf78, bulirsch_stoer, rosenbrock4]
+  repeats: 5
+  atol_ratio: 1e-3          # atol = 1e-3 rtol, as the SciPy baseline

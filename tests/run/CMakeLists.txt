@@ -1,0 +1,20 @@
+# Runtime tests (src/run): one Catch2 executable, registered as a few ctest entries by tag so a
+# failure names its area. Compiled models are shared between entries and reruns through the
+# build tree's cache (compiling one takes a few seconds).
+add_executable(test_run
+  support.cpp
+  test_time_function.cpp
+  test_scene.cpp
+  test_compile_cache.cpp
+  test_integrators.cpp
+  test_commands.cpp)
+target_include_directories(test_run PRIVATE ${CATCH2_INCLUDE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(test_run PRIVATE maggi_run maggi_core fmt::fmt)
+target_compile_definitions(test_run PRIVATE
+  MAGGI_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  MAGGI_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}/maggi-cache")
+maggi_warnings(test_run)
+
+foreach(area time_function scene compile_cache contract integrators commands)
+  add_test(NAME run.${area} COMMAND test_run "[${area}]")
+endforeach()

@@ -1,0 +1,86 @@
+#define CATCH_CONFIG_RUNNER
+#include <catch2/catch.hpp>
+
+#include "support.hpp"
+
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "run/session.hpp"
+
+namespace maggi::run::test {
+
+std::string source_path(const std::string& relative) { return std::string(MAGGI_SOURCE_DIR) + "/" + relative; }
+
+namespace {
+std::string read(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+std::string namespace_from_fixture(const std::string& text) {
+  const auto at = text.find("\nnamespace ");
+  const auto start = at + 11;
+  return text.substr(start, text.find(' ', start) - start);
+}
+}  // namespace
+
+std::shared_ptr<const CompiledModel> emitted_model(const std::string& model_relative) {
+  static std::map<std::string, std::shared_ptr<const CompiledModel>> memo;
+  if (auto it = memo.find(model_relative); it != memo.end()) return it->second;
+  const std::string path = source_path(model_relative);
+  std::string diagnostics;
+  auto header = memoized_model_header(path, default_cache_dir(), &diagnostics);
+  INFO(diagnostics);
+  REQUIRE(header);
+  std::string error;
+  auto model = build_model(*header, model_name(path), BuildOptions::defaults(), nullptr, &error);
+  INFO(error);
+  REQUIRE(model);
+  memo[model_relative] = model;
+  return model;
+}
+
+std::shared_ptr<const CompiledModel> fixture_model(const std::string& fixture_file) {
+  static std::map<std::string, std::shared_ptr<const CompiledModel>> memo;
+  if (auto it = memo.find(fixture_file); it != memo.end()) return it->second;
+  const std::string text = read(source_path("tests/run/fixtures/" + fixture_file));
+  REQUIRE(!text.empty());
+  std::string error;
+  auto model = build_model(text, namespace_from_fixture(text), BuildOptions::defaults(), nullptr, &error);
+  INFO(error);
+  REQUIRE(model);
+  memo[fixture_file] = model;
+  return model;
+}
+
+Problem bound_scene(const std::string& scene_relative, std::shared_ptr<const CompiledModel> model,
+                    Scene* scene_out) {
+  Diagnostics diags;
+  auto scene = load_scene(source_path(scene_relative), diags);
+  INFO(format(diags));
+  REQUIRE(scene);
+  auto pb = bind_scene(*scene, model, diags);
+  INFO(format(diags));
+  REQUIRE(pb);
+  if (scene_out) *scene_out = *scene;
+  return *pb;
+}
+
+std::string scene_errors(const std::string& scene_relative, std::shared_ptr<const CompiledModel> model) {
+  Diagnostics diags;
+  auto scene = load_scene(source_path(scene_relative), diags);
+  if (scene) bind_scene(*scene, model, diags);
+  return format(diags);
+}
+
+}  // namespace maggi::run::test
+
+int main(int argc, char** argv) {
+  // share compiled models between test processes and runs: the build tree's cache
+  setenv("MAGGI_CACHE_DIR", MAGGI_TEST_CACHE_DIR, 0);
+  return Catch::Session().run(argc, argv);
+}

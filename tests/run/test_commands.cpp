@@ -1,0 +1,67 @@
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "run/commands.hpp"
+#include "support.hpp"
+
+using namespace maggi::run::test;
+namespace fs = std::filesystem;
+
+namespace {
+int run(int (*main_fn)(int, char**), std::vector<std::string> args) {
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  return main_fn(int(args.size()), argv.data());
+}
+std::string first_line(const fs::path& p) {
+  std::ifstream in(p);
+  std::string line;
+  std::getline(in, line);
+  return line;
+}
+fs::path out_dir() {
+  const fs::path d = fs::path(MAGGI_TEST_CACHE_DIR).parent_path() / "command-output";
+  fs::create_directories(d);
+  return d;
+}
+}  // namespace
+
+TEST_CASE("simulate writes CSV named after the model's symbols and an SVG plot", "[commands]") {
+  const fs::path csv = out_dir() / "free.csv", svg = out_dir() / "free.svg";
+  fs::remove(csv), fs::remove(svg);
+  CHECK(run(maggi::run::simulate_main, {"simulate", source_path("models/scenes/sled_free.yaml"), "-o",
+                                        csv.string(), "--plot", svg.string(), "-q"}) == 0);
+  CHECK(first_line(csv) == "t,x,y,phi,v,w,lambda_1,energy,residual_1");
+  std::ifstream in(csv);
+  std::size_t rows = 0;
+  for (std::string line; std::getline(in, line);) ++rows;
+  CHECK(rows == 202);  // header + t = 0, 0.1, ..., 20
+  CHECK(first_line(svg).rfind("<svg", 0) == 0);
+}
+
+TEST_CASE("simulate exits nonzero on bad scenes and bad options", "[commands]") {
+  CHECK(run(maggi::run::simulate_main, {"simulate", source_path("models/scenes/invalid/unknown_parameter.yaml")}) == 1);
+  CHECK(run(maggi::run::simulate_main, {"simulate", source_path("models/scenes/invalid/malformed_yaml.yaml")}) == 1);
+  CHECK(run(maggi::run::simulate_main, {"simulate", "/no/such/scene.yaml"}) == 1);
+  CHECK(run(maggi::run::simulate_main, {"simulate"}) == 2);
+  CHECK(run(maggi::run::simulate_main,
+            {"simulate", source_path("models/scenes/sled_free.yaml"), "--method", "euler"}) == 2);
+  // rk4 beyond its stability limit on the stiff scene: integration failure
+  CHECK(run(maggi::run::simulate_main, {"simulate", source_path("models/scenes/stiff.yaml"), "--method",
+                                        "rk4", "--step", "0.01", "-q"}) == 4);
+}
+
+TEST_CASE("work-precision writes its table and plot", "[commands]") {
+  const fs::path dir = out_dir() / "wp";
+  fs::remove_all(dir);
+  CHECK(run(maggi::run::work_precision_main, {"work-precision", source_path("models/scenes/sled_free.yaml"), "-o",
+                                              dir.string(), "--repeats", "1", "--methods", "rk4,dopri5"}) == 0);
+  CHECK(first_line(dir / "work-precision.csv").rfind("method,rtol,atol,step,max_error,final_error,wall_s", 0) == 0);
+  CHECK(first_line(dir / "work-precision.svg").rfind("<svg", 0) == 0);
+}

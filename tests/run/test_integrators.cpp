@@ -1,0 +1,149 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "run/free_sled.hpp"
+#include "run/integrate.hpp"
+#include "run/work_precision.hpp"
+#include "support.hpp"
+
+using namespace maggi::run;
+using namespace maggi::run::test;
+
+namespace {
+
+std::shared_ptr<const CompiledModel> sled() { return emitted_model("models/sled.yaml"); }
+
+// The free sled with outputs every `interval` and its closed form on that grid.
+struct FreeSledCase {
+  Problem pb;
+  Reference ref;
+  Scene sc;
+};
+FreeSledCase free_sled_case(double interval) {
+  FreeSledCase c;
+  c.pb = bound_scene("models/scenes/sled_free.yaml", sled(), &c.sc);
+  c.pb.times.clear();
+  for (int k = 0; k * interval <= 20 + 1e-12; ++k) c.pb.times.push_back(k * interval);
+  std::string why;
+  c.ref = make_reference(c.sc, c.pb, &why);
+  INFO(why);
+  REQUIRE(!c.ref.kind.empty());
+  return c;
+}
+
+double max_error(const FreeSledCase& c, const RunSettings& rs, RunStats* stats = nullptr) {
+  Trajectory<double> tr;
+  const RunStats st = integrate(c.pb, rs, tr);
+  if (stats) *stats = st;
+  return compare(c.pb, tr, c.ref).max_error;
+}
+
+RunSettings fixed(Method m, double h) {
+  RunSettings rs;
+  rs.method = m;
+  rs.step = h;
+  return rs;
+}
+
+RunSettings adaptive(Method m, double rtol, double atol) {
+  RunSettings rs;
+  rs.method = m;
+  rs.rtol = rtol;
+  rs.atol = atol;
+  return rs;
+}
+
+}  // namespace
+
+TEST_CASE("each method converges at its order on the free sled (fixed steps)", "[integrators]") {
+  // Halving h divides the error (max over the grid, all states) by 2^p. The steps are in the
+  // asymptotic range and well above round-off (errors 1e-6 .. 1e-11); the observed order must be
+  // within 0.35 of p (measured: rk4 3.98, dopri5 5.11, rkf78 8.1, rosenbrock4 3.93; dopri5 only
+  // settles to 5 below h = 0.05, where its error is already 1e-9).
+  struct Case {
+    Method m;
+    int p;
+    double interval, h;
+  };
+  const Case cases[] = {{Method::rk4, 4, 0.1, 0.05},
+                        {Method::dopri5, 5, 0.1, 0.025},
+                        {Method::rkf78, 8, 0.5, 0.5},
+                        {Method::rosenbrock4, 4, 0.1, 0.05}};
+  for (const auto& c : cases) {
+    const FreeSledCase fs = free_sled_case(c.interval);
+    const double e1 = max_error(fs, fixed(c.m, c.h)), e2 = max_error(fs, fixed(c.m, c.h / 2));
+    const double order = std::log2(e1 / e2);
+    INFO(name_of(c.m) << ": error " << e1 << " at h = " << c.h << ", " << e2 << " at h/2; order " << order);
+    CHECK(std::abs(order - c.p) < 0.35);
+  }
+}
+
+TEST_CASE("adaptive methods: the error follows the tolerance", "[integrators]") {
+  // Tolerance proportionality: rtol down 100x -> error down 100x, within a factor 4 either way
+  // (measured: dopri5 161, rkf78 48, rosenbrock4 82). Outputs every 1.0, so that the output
+  // grid does not cap rkf78's steps (it steps onto every output time). bulirsch_stoer changes
+  // its order with the tolerance: only a decrease by more than 10x is required (measured 1700).
+  const FreeSledCase fs = free_sled_case(1.0);
+  for (Method m : {Method::dopri5, Method::rkf78, Method::bulirsch_stoer, Method::rosenbrock4}) {
+    const double e1 = max_error(fs, adaptive(m, 1e-7, 1e-10)), e2 = max_error(fs, adaptive(m, 1e-9, 1e-12));
+    INFO(name_of(m) << ": error " << e1 << " at rtol 1e-7, " << e2 << " at 1e-9");
+    CHECK(e1 / e2 > (m == Method::bulirsch_stoer ? 10 : 25));
+    if (m != Method::bulirsch_stoer) CHECK(e1 / e2 < 400);
+  }
+}
+
+TEST_CASE("closed form matched to 1e-10 at tight tolerance", "[integrators]") {
+  const FreeSledCase fs = free_sled_case(0.1);
+  // rtol 1e-12: every method's max error over the 201 outputs (all five states) is below 1e-10
+  for (Method m : {Method::dopri5, Method::rkf78, Method::bulirsch_stoer, Method::rosenbrock4}) {
+    const double e = max_error(fs, adaptive(m, 1e-12, 1e-15));
+    INFO(name_of(m) << ": max error " << e);
+    CHECK(e < 1e-10);
+  }
+  CHECK(max_error(fs, fixed(Method::rk4, 0.1 / 64)) < 1e-10);
+
+  // The long-double reference run (used for scenes without a closed form) matches the closed
+  // form to 1e-13 (observed ~1e-15: long double rounding at |x| ~ 20).
+  Scene sc = fs.sc;
+  sc.analytic.clear();
+  std::string why;
+  const Reference run = make_reference(sc, fs.pb, &why);
+  REQUIRE(run.x.size() == fs.ref.x.size());
+  double worst = 0;
+  for (std::size_t i = 0; i < run.x.size(); ++i) worst = std::max(worst, double(std::abs(run.x[i] - fs.ref.x[i])));
+  INFO("long double rkf78 reference vs closed form: " << worst);
+  CHECK(worst < 1e-13);
+}
+
+TEST_CASE("rosenbrock4 with the analytic Jacobian takes far fewer steps on the stiff scene",
+          "[integrators]") {
+  // Prefer the emitted header's jacobian; until the pipeline emits one, the hand-written header
+  // of the same model (with its analytic jacobian) stands in.
+  auto model = emitted_model("models/sled_spring.yaml");
+  if (!model->analytic_jacobian) {
+    WARN("the emitted sled_spring header has no jacobian: using tests/run/fixtures/sled_spring_hand.hpp");
+    model = fixture_model("sled_spring_hand.hpp");
+  }
+  REQUIRE(model->analytic_jacobian);
+  Problem pb = bound_scene("models/scenes/stiff.yaml", model);
+  Trajectory<double> ros, dop;
+  const RunStats r = integrate(pb, adaptive(Method::rosenbrock4, 1e-6, 1e-9), ros);
+  const RunStats d = integrate(pb, adaptive(Method::dopri5, 1e-6, 1e-9), dop);
+  INFO("rosenbrock4: " << r.steps << " steps, dopri5: " << d.steps << " steps");
+  // stability bounds dopri5's step by ~3.3/1e5 over t = 0..10 (~3e5 steps); rosenbrock4 needs
+  // ~1e2: a ratio above 100 is the least we accept (measured ~3000)
+  CHECK(d.steps > 100 * r.steps);
+  // and both solve the same problem: final states agree to 1e-4
+  for (int i = 0; i < 5; ++i) CHECK(std::abs(ros.row(ros.t.size() - 1)[i] - dop.row(dop.t.size() - 1)[i]) < 1e-4);
+}
+
+TEST_CASE("explicit steps beyond the stability limit are reported, not returned", "[integrators]") {
+  Problem pb = bound_scene("models/scenes/stiff.yaml", emitted_model("models/sled_spring.yaml"));
+  Trajectory<double> tr;
+  CHECK_THROWS_AS(integrate(pb, fixed(Method::rk4, 1e-3), tr), IntegrationError);
+  RunSettings capped = adaptive(Method::dopri5, 1e-6, 1e-9);
+  capped.max_steps = 1000;
+  CHECK_THROWS_WITH(integrate(pb, capped, tr), Catch::Contains("step limit (1000) reached"));
+}
+

@@ -1,0 +1,66 @@
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <set>
+
+#include "support.hpp"
+
+using namespace maggi::run;
+using namespace maggi::run::test;
+
+namespace {
+std::shared_ptr<const CompiledModel> sled() { return emitted_model("models/sled.yaml"); }
+}  // namespace
+
+TEST_CASE("each bad-scene class is a clear error at its place", "[scene]") {
+  // {file in models/scenes/invalid, expected "line:col: error: message start"}
+  const std::pair<const char*, const char*> cases[] = {
+      {"malformed_yaml.yaml", ":4:8: error: malformed YAML: "},
+      {"unknown_model.yaml", ":2:8: error: unknown model '../../no_such_model.yaml': no such file"},
+      {"unknown_parameter.yaml", ":3:22: error: unknown parameter 'J' for model sled"},
+      {"missing_initial_value.yaml", ":3:1: error: missing initial value for w"},
+      {"inconsistent_velocities.yaml",
+       ":4:1: error: inconsistent initial velocities: they violate the constraints of model sled: "
+       "x' = 0.3 (the constraints allow 0.3), y' = 0.2 (the constraints allow 0)"},
+      {"unknown_key.yaml", ":4:1: error: unknown key 't_final' in scene"},
+      {"unknown_input.yaml", ":3:16: error: unknown input 'F' for model sled"},
+      {"bad_input_expression.yaml", ":3:18: error: bad input expression for 'M': unknown name 'sinn'"},
+      {"unknown_method.yaml", ":6:22: error: unknown integrator method 'euler'"},
+      {"not_a_number.yaml", ":4:8: error: expected a number, got 'twenty'"},
+      {"analytic_with_forces.yaml", ":7:11: error: analytic: free_sled needs the sled model"},
+  };
+  std::set<std::string> covered;
+  for (const auto& [file, expected] : cases) {
+    const std::string rel = std::string("models/scenes/invalid/") + file;
+    const std::string errors = scene_errors(rel, sled());
+    INFO(errors);
+    CHECK(errors.find(source_path(rel) + expected) == 0);
+    CHECK(errors.find("\n  hint: ") != std::string::npos);  // every error says what to do
+    covered.insert(file);
+  }
+  // every file in models/scenes/invalid is a case here (its name says it must fail)
+  for (const auto& e : std::filesystem::directory_iterator(source_path("models/scenes/invalid")))
+    CHECK(covered.count(e.path().filename().string()) == 1);
+}
+
+TEST_CASE("every shipped scene loads and binds to its model", "[scene]") {
+  Scene sc;
+  const Problem free = bound_scene("models/scenes/sled_free.yaml", sled(), &sc);
+  CHECK(free.x0 == std::vector<double>{0, 0, 0, 0.3, 2.0});
+  CHECK(free.times.size() == 201);
+  CHECK(free.times.back() == 20.0);
+  CHECK(free.autonomous);
+  CHECK(sc.analytic == "free_sled");
+
+  const Problem forced = bound_scene("models/scenes/sled_forced.yaml", sled(), &sc);
+  // speeds from the coordinate rates x' = 0.3, y' = 0, phi' = 0.5 at phi = 0: v = 0.3, w = 0.5
+  CHECK(forced.x0[3] == Approx(0.3).margin(1e-15));
+  CHECK(forced.x0[4] == Approx(0.5).margin(1e-15));
+  CHECK_FALSE(forced.autonomous);
+  REQUIRE(forced.time_inputs.size() == 2);  // X and M depend on t
+
+  const Problem stiff = bound_scene("models/scenes/stiff.yaml", emitted_model("models/sled_spring.yaml"), &sc);
+  CHECK(stiff.p == std::vector<double>{1.0, 0.4, 0.25, 4000.0, 40000.0});
+  CHECK(stiff.u == std::vector<double>{0.2, 0, 40});
+  CHECK(stiff.autonomous);
+}
