@@ -2,6 +2,7 @@
 #include <unordered_set>
 
 #include "derive/derive.hpp"
+#include "derive/detail/expr_utils.hpp"
 #include "derive/detail/calculus.hpp"
 
 namespace maggi {
@@ -70,15 +71,6 @@ double evaluate(const ex& e, const exmap& values) {
 
 namespace {
 using ExSet = std::unordered_set<ex, std::hash<ex>, ex_is_equal>;
-bool is_leaf(const ex& e) { return is_a<symbol>(e) || is_a<numeric>(e) || is_a<constant>(e); }
-bool split_coeff(const ex& e, numeric& c, ex& rest) {
-  if (!is_a<mul>(e)) return false;
-  const ex& last = e.op(e.nops() - 1);
-  if (!is_a<numeric>(last)) return false;
-  c = ex_to<numeric>(last);
-  rest = e / c;
-  return true;
-}
 int ops_of(const ex& e, ExSet& seen) {
   if (is_leaf(e)) return 0;
   if (!seen.insert(e).second) return 0;  // shared node: evaluated once

@@ -4,6 +4,7 @@
 
 #include <stdexcept>
 
+#include "emit/detail/print_common.hpp"
 #include "emit/printers.hpp"
 
 #include <sstream>
@@ -13,24 +14,14 @@ namespace maggi {
 using namespace GiNaC;
 
 namespace {
-std::string num_str(const numeric& x) {
-  std::ostringstream os;
-  os << x;
-  return os.str();
-}
-// Precedence of what a printed string is: 0 sum, 1 product, 2 atom.
-constexpr int kSum = 0, kProduct = 1, kAtom = 2;
+using detail::kAtom;
+using detail::kProduct;
+using detail::kSum;
+using detail::negative_term;
+using detail::num_str;
 
 std::string paren(const std::string& s, bool wrap) { return wrap ? "(" + s + ")" : s; }
 
-bool negative_term(const ex& e) {
-  if (is_a<numeric>(e)) return ex_to<numeric>(e).is_negative();
-  if (is_a<mul>(e)) {
-    const ex& c = e.op(e.nops() - 1);
-    return is_a<numeric>(c) && ex_to<numeric>(c).is_negative();
-  }
-  return false;
-}
 
 std::string integer_text(const numeric& x) {
   // Integers beyond 2^53 would round in double; models do not produce them, so refuse.
@@ -114,17 +105,7 @@ std::string CppPrinter::print(const ex& e, int prec) const {
     throw std::invalid_argument("cannot print constant");
   }
   if (is_a<add>(e)) {
-    // A positive term first reads x - y rather than -y + x; otherwise GiNaC's order is kept.
-    std::vector<ex> terms(e.begin(), e.end());
-    auto first_pos = std::find_if(terms.begin(), terms.end(), [](const ex& x) { return !negative_term(x); });
-    if (first_pos != terms.end()) std::rotate(terms.begin(), first_pos, first_pos + 1);
-    std::string s;
-    for (size_t i = 0; i < terms.size(); ++i) {
-      const ex& term = terms[i];
-      if (negative_term(term)) s += (i ? " - " : "-") + print(-term, kProduct);
-      else s += (i ? " + " : "") + print(term, kSum);
-    }
-    return paren(s, prec > kSum);
+    return paren(detail::print_sum(e, [this](const ex& x, int p) { return print(x, p); }), prec > kSum);
   }
   if (is_a<mul>(e)) return product(e, prec);
   if (is_a<GiNaC::power>(e)) {

@@ -3,6 +3,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "derive/detail/expr_utils.hpp"
 #include "optimize/kernel.hpp"
 
 namespace maggi {
@@ -11,21 +12,14 @@ using namespace GiNaC;
 
 namespace {
 
+using detail::is_leaf;
+using detail::split_coeff;
+
 using ExCount = std::unordered_map<ex, int, std::hash<ex>, ex_is_equal>;
 using ExMap = std::unordered_map<ex, ex, std::hash<ex>, ex_is_equal>;
 using ExSet = std::unordered_set<ex, std::hash<ex>, ex_is_equal>;
 
-bool is_leaf(const ex& e) { return is_a<symbol>(e) || is_a<numeric>(e) || is_a<constant>(e); }
 
-// A mul's numeric coefficient is split off so that 2*x*y and -x*y share x*y.
-bool split_coeff(const ex& e, numeric& c, ex& rest) {
-  if (!is_a<mul>(e)) return false;
-  const ex& last = e.op(e.nops() - 1);
-  if (!is_a<numeric>(last)) return false;
-  c = ex_to<numeric>(last);
-  rest = e / c;
-  return true;
-}
 
 template <class F>
 void for_children(const ex& e, F&& f) {

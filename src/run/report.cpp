@@ -5,10 +5,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <limits>
 
 #include <fmt/format.h>
+
+#include "driver/pipeline.hpp"
 
 namespace maggi::run {
 
@@ -77,12 +78,8 @@ template double max_residual(const Problem&, const Trajectory<long double>&);
 namespace {
 
 bool write_text(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!(out << text)) return false;
-  }
-  return std::rename(tmp.c_str(), path.c_str()) == 0;
+  std::string error;
+  return maggi::write_atomically(path, text, error);
 }
 
 std::string xml_escape(const std::string& s) {

@@ -5,13 +5,13 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <limits>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "driver/pipeline.hpp"
 #include "run/commands.hpp"
 #include "run/free_sled.hpp"
 #include "run/report.hpp"
@@ -219,14 +219,19 @@ int work_precision_main(int argc, char** argv) {
   if (!out_dir.empty()) {
     std::filesystem::create_directories(out_dir);
     const std::string csv = out_dir + "/work-precision.csv", svg = out_dir + "/work-precision.svg";
-    std::ofstream out(csv);
-    out << "method,rtol,atol,step,max_error,final_error,wall_s,rhs_evals,jacobian_evals,steps,rejected,"
+    std::string out =
+        "method,rtol,atol,step,max_error,final_error,wall_s,rhs_evals,jacobian_evals,steps,rejected,"
            "residual,energy_drift,status\n";
     for (const auto& r : rows)
-      out << fmt::format("{},{:g},{:g},{:.17g},{:.6e},{:.6e},{:.6e},{},{},{},{},{:.3e},{:.3e},{}\n", name_of(r.method),
+      out += fmt::format("{},{:g},{:g},{:.17g},{:.6e},{:.6e},{:.6e},{},{},{},{},{:.3e},{:.3e},{}\n", name_of(r.method),
                          r.rtol, r.atol, r.step, r.acc.max_error, r.acc.final_error, r.wall_s, r.stats.rhs_evals,
                          r.stats.jacobian_evals, r.stats.steps, r.stats.rejected, r.acc.residual,
                          r.acc.energy_drift, r.status == "ok" ? "ok" : "failed");
+    std::string error;
+    if (!maggi::write_atomically(csv, out, error)) {
+      std::cerr << csv << ": error: cannot write: " << error << "\n";
+      return kBadInput;
+    }
     std::vector<Series> series;
     for (Method m : opt.methods) {
       Series s{name_of(m), {}, {}};
@@ -234,8 +239,11 @@ int work_precision_main(int argc, char** argv) {
         if (r.method == m && r.status == "ok") s.x.push_back(r.wall_s), s.y.push_back(r.acc.max_error);
       series.push_back(s);
     }
-    write_loglog_plot(svg, series, fmt::format("work-precision: {} ({})", pb.model->name, sc.path),
-                      "wall time per run (s)", "max error over the grid");
+    if (!write_loglog_plot(svg, series, fmt::format("work-precision: {} ({})", pb.model->name, sc.path),
+                           "wall time per run (s)", "max error over the grid")) {
+      std::cerr << svg << ": error: cannot write the plot\n";
+      return kBadInput;
+    }
     fmt::print("\nwrote {} and {}\n", csv, svg);
   }
   return kOk;
