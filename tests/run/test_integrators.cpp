@@ -1,6 +1,9 @@
 #include <catch2/catch.hpp>
 
+#include <atomic>
 #include <cmath>
+#include <cstdlib>
+#include <new>
 
 #include "run/free_sled.hpp"
 #include "run/integrate.hpp"
@@ -147,3 +150,46 @@ TEST_CASE("explicit steps beyond the stability limit are reported, not returned"
   CHECK_THROWS_WITH(integrate(pb, capped, tr), Catch::Contains("step limit (1000) reached"));
 }
 
+
+// Every heap allocation in this test program, counted (habit: no allocation per step).
+namespace {
+std::atomic<long> g_allocations{0};
+}
+void* operator new(std::size_t n) {
+  ++g_allocations;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+TEST_CASE("integration allocates nothing per step", "[integrators]") {
+  // Setup (workspace, steppers' one-time resize, the trajectory) allocates a fixed amount; the
+  // count must not change when the same grid takes 10-100x more steps. Two known exceptions live
+  // inside Odeint/uBLAS, not in our loop: rosenbrock4's `m_jac += identity / (gamma dt)` makes one
+  // uBLAS temporary per step, and bulirsch_stoer resizes when it changes order; for them the
+  // growth is bounded (<= 2 per extra step; measured 1.0 and 2.0) instead of zero.
+  const FreeSledCase fs = free_sled_case(0.1);
+  const auto allocations = [&](const RunSettings& rs, long* steps) {
+    Trajectory<double> tr;
+    const long before = g_allocations;
+    *steps = integrate(fs.pb, rs, tr).steps;
+    return g_allocations - before;
+  };
+  const std::pair<RunSettings, RunSettings> pairs[] = {
+      {fixed(Method::rk4, 0.1), fixed(Method::rk4, 0.001)},
+      {adaptive(Method::dopri5, 1e-4, 1e-7), adaptive(Method::dopri5, 1e-11, 1e-14)},
+      {adaptive(Method::rkf78, 1e-4, 1e-7), adaptive(Method::rkf78, 1e-13, 1e-16)},
+      {adaptive(Method::bulirsch_stoer, 1e-4, 1e-7), adaptive(Method::bulirsch_stoer, 1e-11, 1e-14)},
+      {adaptive(Method::rosenbrock4, 1e-4, 1e-7), adaptive(Method::rosenbrock4, 1e-11, 1e-14)}};
+  for (const auto& [coarse, fine] : pairs) {
+    long s1 = 0, s2 = 0;
+    const long a1 = allocations(coarse, &s1), a2 = allocations(fine, &s2);
+    INFO(name_of(coarse.method) << ": " << a1 << " allocations in " << s1 << " steps, " << a2 << " in " << s2);
+    CHECK(s2 > s1);
+    if (coarse.method == Method::rosenbrock4 || coarse.method == Method::bulirsch_stoer)
+      CHECK(a2 - a1 <= 2 * (s2 - s1));
+    else
+      CHECK(a2 == a1);
+  }
+}
