@@ -15,7 +15,7 @@ namespace {
 
 // Closed forms (inlined steps, trig-normalized) are for display and the symbolic tests; past this
 // size they would be the swollen trees the kernel avoids, so they are not formed.
-constexpr int kClosedFormMaxN = 6;
+constexpr int kClosedFormMaxN = 4;  // beyond, inverting a symbolically costs seconds for nothing readable
 constexpr int kClosedFormMaxOps = 400;
 
 // Tree size up to `limit` (counts every occurrence; stops early).

@@ -113,6 +113,163 @@ void dag_nodes(const ex& e, ExSet& seen) {
   for (size_t i = 0; i < e.nops(); ++i) dag_nodes(e.op(i), seen);
 }
 
+
+// Common pairs of factors (terms) across products (sums): GiNaC's flat n-ary nodes hide a*b
+// shared by a*b*c and a*b*d, which node-level CSE cannot see. Greedy, in rounds: the pairs that
+// occur in at least two distinct nodes become temporaries, each saving (occurrences - 1)
+// operations; the operation count decides, so a round that saves nothing ends the pass.
+class PairFactoring {
+ public:
+  explicit PairFactoring(Kernel& k) : k_(k) {}
+
+  void run(int max_rounds) {
+    for (int round = 0; round < max_rounds; ++round) {
+      if (!one_round(true) & !one_round(false)) break;
+    }
+  }
+
+ private:
+  using Pair = std::pair<ex, ex>;
+  struct PairHash {
+    size_t operator()(const Pair& p) const { return p.first.gethash() * 31u + p.second.gethash(); }
+  };
+  struct PairEq {
+    bool operator()(const Pair& a, const Pair& b) const {
+      return a.first.is_equal(b.first) && a.second.is_equal(b.second);
+    }
+  };
+
+  static std::vector<ex> parts(const ex& e, bool products) {
+    std::vector<ex> v;
+    for (size_t i = 0; i < e.nops(); ++i)
+      if (!(products && is_a<numeric>(e.op(i)))) v.push_back(e.op(i));
+    if (!products && is_a<numeric>(v.back())) v.pop_back();  // the constant of a sum
+    return v;
+  }
+
+  void collect(const ex& e, bool products, ExSet& seen, std::unordered_map<Pair, int, PairHash, PairEq>& count) {
+    if (is_leaf(e) || !seen.insert(e).second) return;
+    for (size_t i = 0; i < e.nops(); ++i) collect(e.op(i), products, seen, count);
+    if (products ? !is_a<mul>(e) : !is_a<add>(e)) return;
+    auto v = parts(e, products);
+    if (v.size() > 12) return;  // pairs of long nodes cost more to count than they save
+    std::sort(v.begin(), v.end(), ex_is_less());
+    for (size_t i = 0; i < v.size(); ++i)
+      for (size_t j = i + 1; j < v.size(); ++j) ++count[{v[i], v[j]}];
+  }
+
+  ex replace(const ex& e, bool products, ExMap& memo) {
+    if (is_leaf(e)) return e;
+    if (auto it = memo.find(e); it != memo.end()) return it->second;
+    exvector ops;
+    for (size_t i = 0; i < e.nops(); ++i) ops.push_back(replace(e.op(i), products, memo));
+    ex r;
+    if (is_a<add>(e)) r = add(ops);
+    else if (is_a<mul>(e)) r = mul(ops);
+    else if (is_a<GiNaC::power>(e)) r = pow(ops[0], ops[1]);
+    else {
+      struct Same : map_function {
+        ex operator()(const ex& x) override { return x; }
+      } same;
+      r = e.nops() == 1 ? e.subs(e.op(0) == ops[0]) : e.map(same);
+    }
+    if (products ? is_a<mul>(r) : is_a<add>(r)) {
+      for (const auto& [pair, sym] : chosen_) {
+        ExSet have;
+        for (size_t i = 0; i < r.nops(); ++i) have.insert(r.op(i));
+        if (!have.count(pair.first) || !have.count(pair.second)) continue;
+        exvector rest;
+        bool used_a = false, used_b = false;
+        for (size_t i = 0; i < r.nops(); ++i) {
+          const ex& x = r.op(i);
+          if (!used_a && x.is_equal(pair.first)) used_a = true;
+          else if (!used_b && x.is_equal(pair.second)) used_b = true;
+          else rest.push_back(x);
+        }
+        rest.push_back(sym);
+        r = products ? ex(mul(rest)) : ex(add(rest));
+        if (products ? !is_a<mul>(r) : !is_a<add>(r)) break;
+      }
+    }
+    memo.emplace(e, r);
+    return r;
+  }
+
+  bool one_round(bool products) {
+    std::unordered_map<Pair, int, PairHash, PairEq> count;
+    ExSet seen;
+    for (const auto& a : k_.body) collect(a.rhs, products, seen, count);
+    for (const auto& o : k_.outputs) collect(o, products, seen, count);
+    std::vector<std::pair<int, Pair>> best;
+    for (const auto& [p, c] : count)
+      if (c >= 2) best.push_back({c, p});
+    if (best.empty()) return false;
+    std::sort(best.begin(), best.end(), [](const auto& x, const auto& y) {
+      if (x.first != y.first) return x.first > y.first;
+      return ex_is_less()(x.second.first, y.second.first) ||
+             (x.second.first.is_equal(y.second.first) && ex_is_less()(x.second.second, y.second.second));
+    });
+    // Disjoint pairs only in one round, so each node is rewritten consistently.
+    ExSet taken;
+    chosen_.clear();
+    std::unordered_map<ex, size_t, std::hash<ex>, ex_is_equal> position;  // where each temporary is defined
+    for (size_t i = 0; i < k_.body.size(); ++i) position[k_.body[i].lhs] = i + 1;
+    std::vector<std::pair<size_t, Assignment>> inserts;
+    for (const auto& [c, p] : best) {
+      if (taken.count(p.first) || taken.count(p.second)) continue;
+      taken.insert(p.first);
+      taken.insert(p.second);
+      symbol t(fmt::format("p{}_", counter_++));
+      chosen_.push_back({p, t});
+      size_t at = 0;
+      ExSet syms, seen2;
+      for (const ex& side : {p.first, p.second}) gather(side, seen2, syms);
+      for (const auto& sy : syms)
+        if (auto it = position.find(sy); it != position.end()) at = std::max(at, it->second);
+      inserts.push_back({at, {t, products ? p.first * p.second : p.first + p.second}});
+    }
+    ExMap memo;
+    std::vector<Assignment> body;
+    std::stable_sort(inserts.begin(), inserts.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    size_t next = 0;
+    for (size_t i = 0; i <= k_.body.size(); ++i) {
+      while (next < inserts.size() && inserts[next].first == i) body.push_back(inserts[next++].second);
+      if (i < k_.body.size()) body.push_back({k_.body[i].lhs, replace(k_.body[i].rhs, products, memo)});
+    }
+    for (auto& o : k_.outputs) o = replace(o, products, memo);
+    int before = k_.ops, after = 0;
+    for (const auto& a : body) after += count_ops(a.rhs);
+    for (const auto& o : k_.outputs) after += count_ops(o);
+    if (after >= before) {
+      // no saving: undo (the outputs were rewritten in place)
+      k_.outputs = saved_outputs_;
+      return false;
+    }
+    k_.body = std::move(body);
+    k_.ops = after;
+    saved_outputs_ = k_.outputs;
+    return true;
+  }
+
+  static void gather(const ex& e, ExSet& seen, ExSet& out) {
+    if (is_a<symbol>(e)) {
+      out.insert(e);
+      return;
+    }
+    if (is_leaf(e) || !seen.insert(e).second) return;
+    for (size_t i = 0; i < e.nops(); ++i) gather(e.op(i), seen, out);
+  }
+
+ public:
+  void start() { saved_outputs_ = k_.outputs; }
+
+ private:
+  Kernel& k_;
+  std::vector<std::pair<Pair, symbol>> chosen_;
+  std::vector<ex> saved_outputs_;
+  int counter_ = 0;
+};
+
 }  // namespace
 
 size_t dag_size(const std::vector<ex>& exprs) {
@@ -147,6 +304,9 @@ Kernel build_kernel(const std::string& name, const std::vector<ex>& outputs, con
   for (const auto& o : outputs) k.outputs.push_back(cse.rebuild(o));
   for (const auto& a : k.body) k.ops += count_ops(a.rhs);
   for (const auto& o : k.outputs) k.ops += count_ops(o);
+  PairFactoring pf(k);
+  pf.start();
+  pf.run(k.ops < 20000 ? 8 : 3);
   return k;
 }
 
