@@ -243,7 +243,8 @@ void explicit_method(Evaluator<S>& ev, const RunSettings& rs, State& x, const st
     case Method::bulirsch_stoer: {
       if (rs.step > 0) throw IntegrationError("bulirsch_stoer has no fixed-step mode", double(times.front()));
       if (rs.dense) {
-        odeint::bulirsch_stoer_dense_out<State, S, State, S> st(atol, rtol);
+        // control_interpolation: the error of the dense-output polynomial is controlled too
+        odeint::bulirsch_stoer_dense_out<State, S, State, S> st(atol, rtol, S(1), S(1), S(0), true);
         run_dense(st, sys, x, times, rec, stats, rs, dt0());
       } else {
         odeint::bulirsch_stoer<State, S, State, S> st(atol, rtol);
