@@ -1,5 +1,7 @@
 #include "run/scene.hpp"
 
+#include "run/free_sled.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -484,16 +486,11 @@ std::optional<Problem> bind_scene(const Scene& sc, std::shared_ptr<const Compile
   }
 
   if (sc.analytic == "free_sled") {
-    const bool shape = m.state_names == std::vector<std::string>{"x", "y", "phi", "v", "w"} &&
-                       m.index_of_parameter("m") >= 0 && m.index_of_parameter("I") >= 0 &&
-                       m.index_of_parameter("s") >= 0;
-    const bool unforced = pb.time_inputs.empty() &&
-                          std::all_of(pb.u.begin(), pb.u.end(), [](double v) { return v == 0; });
-    if (!shape || !unforced) {
-      diags.error(sc.analytic_at,
-                        "analytic: free_sled needs the sled model (states x, y, phi, v, w; "
-                        "parameters m, I, s) with all inputs zero",
-                        "drop analytic: to compare against a long-double reference run instead");
+    std::string why = "the inputs depend on t";
+    if (!pb.time_inputs.empty() || !free_sled_from(pb, &why)) {
+      diags.error(sc.analytic_at, "analytic: free_sled needs the force-free sled: " + why,
+                  "the closed form holds for the sled model (states x, y, phi, v, w; parameters m, I, "
+                  "s) with all inputs zero; drop analytic: to compare against a long-double reference run");
       return std::nullopt;
     }
   }

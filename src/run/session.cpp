@@ -69,6 +69,7 @@ std::optional<Session> open_session(const SessionRequest& req, int* exit_code) {
     return std::nullopt;
   }
 
+  if (req.t_end) scene->t_end = *req.t_end;
   std::optional<std::string> header;
   std::string name;
   if (!req.header_path.empty()) {

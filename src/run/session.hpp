@@ -35,6 +35,7 @@ struct Session {
 struct SessionRequest {
   std::string scene_path;
   std::string header_path;  // optional: use this header instead of running the pipeline
+  std::optional<double> t_end;  // optional: override the scene's end time
 };
 
 // Prints diagnostics to stderr; on failure sets *exit_code.

@@ -28,7 +28,7 @@ int simulate_main(int argc, char** argv) {
                argc > 0 ? argv[0] : "simulate"};
   SessionRequest req;
   std::string csv_path, plot_path, method;
-  double rtol = 0, atol = 0, step = -1, t_end = 0;
+  double rtol = 0, atol = 0, step = -1;
   bool quiet = false;
   app.add_option("scene", req.scene_path, "scene file (YAML)")->required();
   app.add_option("-o,--output", csv_path, "write the outputs as CSV");
@@ -37,7 +37,7 @@ int simulate_main(int argc, char** argv) {
   app.add_option("--rtol", rtol, "override the relative tolerance");
   app.add_option("--atol", atol, "override the absolute tolerance");
   app.add_option("--step", step, "fixed step size (0: adaptive)");
-  app.add_option("--t-end", t_end, "override the end time");
+  app.add_option("--t-end", req.t_end, "override the end time");
   app.add_option("--header", req.header_path, "use this emitted header instead of running the pipeline");
   app.add_flag("-q,--quiet", quiet, "no summary");
   try {
@@ -68,10 +68,6 @@ int simulate_main(int argc, char** argv) {
     std::cerr << sc.path << ": error: rk4 is a fixed-step method and needs a step size\n"
               << "  hint: add step: under integrator: or pass --step\n";
     return kUsage;
-  }
-  if (t_end > 0) {
-    while (pb.times.size() > 1 && pb.times.back() >= t_end) pb.times.pop_back();
-    pb.times.push_back(t_end);
   }
 
   ProgressBar bar(pb.t0(), pb.t_end(), "simulate");

@@ -27,7 +27,7 @@ TEST_CASE("each bad-scene class is a clear error at its place", "[scene]") {
       {"bad_input_expression.yaml", ":3:18: error: bad input expression for 'M': unknown name 'sinn'"},
       {"unknown_method.yaml", ":6:22: error: unknown integrator method 'euler'"},
       {"not_a_number.yaml", ":4:8: error: expected a number, got 'twenty'"},
-      {"analytic_with_forces.yaml", ":7:11: error: analytic: free_sled needs the sled model"},
+      {"analytic_with_forces.yaml", ":7:11: error: analytic: free_sled needs the force-free sled: the model's w' = -0.125 differs"},
   };
   std::set<std::string> covered;
   for (const auto& [file, expected] : cases) {
