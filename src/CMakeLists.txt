@@ -9,6 +9,7 @@ add_library(maggi_core STATIC
   parse/expr_parser.cpp
   derive/calculus.cpp
   derive/euler_lagrange.cpp
+  derive/assemble.cpp
   derive/quasi_velocity_matrix.cpp
   derive/block_solve.cpp
   derive/maggi_equations.cpp

@@ -13,7 +13,7 @@ function(maggi_add_test name)
 endfunction()
 
 maggi_add_test(test_parse parse/test_invalid_models.cpp parse/test_expressions.cpp)
-maggi_add_test(test_derive derive/test_sled_symbolic.cpp)
+maggi_add_test(test_derive derive/test_sled_symbolic.cpp derive/test_assemble.cpp)
 maggi_add_test(test_emit emit/test_printers.cpp)
 
 # Emit headers at build time with the CLI itself, then compile a test against them.
@@ -29,7 +29,9 @@ function(maggi_generate out_var model)
   set(${out_var} ${${out_var}} ${header} PARENT_SCOPE)
 endfunction()
 set(headers)
-foreach(model sled.yaml sled_dependent.yaml ntrailer/ntrailer_N1.yaml ntrailer/ntrailer_N4.yaml ntrailer/ntrailer_N16.yaml)
+foreach(model sled.yaml sled_dependent.yaml ntrailer/ntrailer_N1.yaml ntrailer/ntrailer_N4.yaml ntrailer/ntrailer_N16.yaml
+              sled_bodies.yaml cartesian_pendulum.yaml double_pendulum.yaml turntable_ball.yaml rolling_disk.yaml
+              diff_drive.yaml)
   maggi_generate(headers ${model})
 endforeach()
 # Emitted code must be warning-free under the strict flags: this is the only TU that includes it.
@@ -37,7 +39,7 @@ add_library(maggi_emitted_models STATIC generated/emitted_models.cpp ${headers})
 target_include_directories(maggi_emitted_models PRIVATE ${MAGGI_GENERATED_DIR})
 target_link_libraries(maggi_emitted_models PRIVATE Eigen3::Eigen)
 target_compile_options(maggi_emitted_models PRIVATE ${MAGGI_STRICT_FLAGS} -O1)
-maggi_add_test(test_generated generated/test_generated.cpp support/routh_voss.cpp)
+maggi_add_test(test_generated generated/test_generated.cpp generated/test_models.cpp support/routh_voss.cpp)
 target_link_libraries(test_generated PRIVATE maggi_emitted_models)
 
 # CLI-level checks: nothing half-written on error; the LaTeX document compiles.

@@ -1,6 +1,7 @@
 #include <fmt/format.h>
 
 #include "derive/derive.hpp"
+#include "derive/detail/assemble.hpp"
 #include "derive/detail/block_solve.hpp"
 #include "derive/detail/calculus.hpp"
 #include "derive/detail/quasi_velocity_matrix.hpp"
@@ -80,13 +81,16 @@ class StepBuilder {
 
 std::optional<MaggiSystem> derive(const ModelSpec& spec, Diagnostics& d) {
   MaggiSystem S;
+  // T, Q and the velocity-form constraint rows from bodies, forces and constraints (Eqs. 4, 11, 12).
+  auto as = detail::assemble(spec, d);
+  if (!as) return std::nullopt;
   S.name = spec.name;
   S.n = spec.n();
-  S.m = spec.m();
+  S.m = static_cast<int>(as->constraints.size());
   S.k = S.n - S.m;
   S.t = spec.t;
   if (S.m >= S.n) {
-    d.error(spec.constraints.empty() ? SourceLoc{spec.file, 1, 1} : spec.constraints.back().expr.loc,
+    d.error(as->constraints.empty() ? SourceLoc{spec.file, 1, 1} : as->constraints.back().loc,
             fmt::format("{} constraints on {} coordinates leave no motion", S.m, S.n),
             "a system needs fewer constraints than coordinates (m < n)");
     return std::nullopt;
@@ -108,18 +112,18 @@ std::optional<MaggiSystem> derive(const ModelSpec& spec, Diagnostics& d) {
   for (const auto& u : spec.inputs) point_syms.push_back(u.sym);
 
   // Eq. (11)
-  S.T = spec.kinetic_energy.value;
+  S.T = as->T;
   std::vector<ex> p;
   try {
     S.E = detail::euler_lagrange(S.T, sy, &p);
   } catch (const std::exception& e) {
-    d.error(spec.kinetic_energy.loc, std::string("cannot differentiate the kinetic energy: ") + e.what());
+    d.error(as->T_loc, std::string("cannot differentiate the kinetic energy: ") + e.what());
     return std::nullopt;
   }
-  for (const auto& f : spec.generalized_forces) S.Q.push_back(f.value);
+  S.Q = as->Q;
 
   // Eq. (19)
-  auto qv = detail::quasi_velocity_matrix(spec, sy, point_syms, d);
+  auto qv = detail::quasi_velocity_matrix(spec, as->constraints, sy, point_syms, d);
   if (!qv) return std::nullopt;
   S.a = qv->a;
   S.a_t = qv->a_t;

@@ -46,17 +46,19 @@ int numeric_rank(const std::vector<std::vector<ex>>& rows, const std::vector<ex>
 
 }  // namespace
 
-std::optional<QuasiVelocityMatrix> quasi_velocity_matrix(const ModelSpec& spec, const Symbols& s,
-                                                         const std::vector<ex>& point_syms, Diagnostics& d) {
-  const int n = spec.n(), m = spec.m();
+std::optional<QuasiVelocityMatrix> quasi_velocity_matrix(const ModelSpec& spec,
+                                                         const std::vector<VelocityConstraint>& constraints,
+                                                         const Symbols& s, const std::vector<ex>& point_syms,
+                                                         Diagnostics& d) {
+  const int n = spec.n(), m = static_cast<int>(constraints.size());
   QuasiVelocityMatrix out;
   std::vector<std::vector<ex>> rows;
   std::vector<ex> offsets;
   for (int k = 0; k < m; ++k) {
     std::vector<ex> c;
     ex off;
-    const auto& f = spec.constraints[k].expr;
-    if (!linear_row(f.value, s, c, off)) {
+    const auto& f = constraints[k];
+    if (!linear_row(f.expr, s, c, off)) {
       d.error(f.loc, "constraint is not linear in the velocities",
               "Maggi's equations take constraints sum_i a_i(q,t) q_i' + a_0(q,t) = 0 (Eq. 4); "
               "write nonlinear ones at position level or linearize them");

@@ -4,6 +4,7 @@
 #pragma once
 #include <ginac/ginac.h>
 
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -51,6 +52,76 @@ struct QuasiVelocity {
 
 enum class Completion { quasi_velocities, dependent };
 
+// A vector in YAML `[ex, ex, ex]` (or `[ex, ex]`, z = 0): components in the space axes unless a
+// `frame: body` says body axes.
+struct VectorField {
+  std::array<GiNaC::ex, 3> value{0, 0, 0};
+  std::vector<std::string> text;
+  SourceLoc loc;
+};
+
+enum class BodyKind { particle, planar, rigid };
+
+// One elementary rotation of a 3-D body's orientation: about a body (moving) or space (fixed) axis.
+struct ElementaryRotation {
+  int axis = 0;            // 0 = x, 1 = y, 2 = z
+  bool body_axis = true;   // body_x/y/z: R <- R R_e;  space_x/y/z: R <- R_e R
+  ExprField angle;         // in q and t
+};
+
+// A body from which the kinetic energy is formed (Eq. 11's integral over dm in closed form):
+//   particle  T = m/2 v.v
+//   planar    T = m/2 v.v + I/2 heading'^2  (I central, about the plane normal z)
+//   rigid     T = m/2 v.v + 1/2 omega_b . J omega_b  (J central, body axes)
+struct Body {
+  std::string name;
+  SourceLoc loc;
+  BodyKind kind = BodyKind::particle;
+  ExprField mass;
+  VectorField position;                          // the mass centre, in q and t
+  ExprField planar_inertia;                      // planar
+  ExprField heading;                             // planar: rotation about z
+  std::array<std::array<GiNaC::ex, 3>, 3> inertia{{{0, 0, 0}, {0, 0, 0}, {0, 0, 0}}};  // rigid (3 x 3, symmetric)
+  SourceLoc inertia_loc;
+  std::vector<ElementaryRotation> orientation;   // rigid: applied in order
+};
+
+// A force vector applied at a point: Q_i += F . d v_P / d q'_i (the partial velocities).
+struct PointForce {
+  SourceLoc loc;
+  int body = -1;           // -1: the point moves as its position says
+  bool has_point = false;  // the point's position (space axes); otherwise `offset` from the mass centre
+  VectorField point;
+  VectorField offset;      // body axes (zero: the mass centre)
+  VectorField force;
+  bool body_frame = false;  // force components in body axes
+};
+
+// A torque on a body: Q_i += M . d omega / d q'_i.
+struct BodyTorque {
+  SourceLoc loc;
+  int body = -1;
+  VectorField torque;
+  bool body_frame = false;
+};
+
+// f(q,t) = 0; used in velocity form sum_i df/dq_i q_i' + df/dt (the original kept for drift control).
+struct HolonomicConstraint {
+  std::string name;  // may be empty
+  ExprField expr;
+};
+
+// Rolling without slipping: the material point of `body` at `contact` has the velocity of the
+// material point of `on` there (zero if none) along each direction: (v_P - v_P^on) . d_j = 0.
+struct RollingConstraint {
+  SourceLoc loc;
+  int body = -1;
+  int on = -1;
+  VectorField contact;                // the contact point (space axes), in q and t
+  std::vector<VectorField> directions;
+  std::vector<std::string> names;     // one per direction (may be empty)
+};
+
 struct ModelSpec {
   std::string file;
   std::string name;
@@ -60,8 +131,14 @@ struct ModelSpec {
   std::vector<Coordinate> coordinates;
   std::vector<Parameter> parameters;
   std::vector<Input> inputs;
-  ExprField kinetic_energy;
-  std::vector<Constraint> constraints;
+  ExprField kinetic_energy;                   // explicit T (0, empty text, when not given); added to the bodies'
+  std::vector<Body> bodies;
+  ExprField potential_energy;                 // V(q,t): Q_i -= dV/dq_i (0 when not given)
+  std::vector<PointForce> forces;
+  std::vector<BodyTorque> torques;
+  std::vector<Constraint> constraints;        // velocity form as written
+  std::vector<HolonomicConstraint> holonomic_constraints;
+  std::vector<RollingConstraint> rolling;
   std::vector<ExprField> generalized_forces;  // one per coordinate (0 where the file gives none)
   Completion completion = Completion::quasi_velocities;
   std::vector<QuasiVelocity> quasi_velocities;  // Completion::quasi_velocities
@@ -70,7 +147,12 @@ struct ModelSpec {
   SourceLoc completion_loc;
 
   int n() const { return static_cast<int>(coordinates.size()); }
-  int m() const { return static_cast<int>(constraints.size()); }
+  // All constraint rows: velocity, holonomic (differentiated) and one per rolling direction.
+  int m() const {
+    size_t r = constraints.size() + holonomic_constraints.size();
+    for (const auto& c : rolling) r += c.directions.size();
+    return static_cast<int>(r);
+  }
 };
 
 }  // namespace maggi

@@ -17,7 +17,11 @@ using detail::SymbolEntry;
 
 const std::set<std::string> kTopKeys = {"name",   "description",        "coordinates",      "parameters",
                                         "inputs", "kinetic_energy",     "constraints",      "generalized_forces",
-                                        "quasi_velocities", "dependent"};
+                                        "quasi_velocities", "dependent", "bodies", "potential_energy",
+                                        "forces", "torques", "holonomic_constraints", "rolling"};
+const char* kTopKeysHint =
+    "allowed keys: name, coordinates, parameters, inputs, kinetic_energy, bodies, potential_energy, forces, "
+    "torques, constraints, holonomic_constraints, rolling, generalized_forces, quasi_velocities, dependent";
 
 // C++ keywords and the names emitted code or the expression language keeps for itself.
 const std::set<std::string> kReserved = {
@@ -58,9 +62,7 @@ class ModelParser {
     for (auto it = root.begin(); it != root.end(); ++it) {
       std::string k = it->first.Scalar();
       if (!kTopKeys.count(k)) {
-        d_.error(loc(it->first), fmt::format("unknown key '{}'", k),
-                 "allowed keys: name, coordinates, parameters, inputs, kinetic_energy, constraints, "
-                 "generalized_forces, quasi_velocities, dependent");
+        d_.error(loc(it->first), fmt::format("unknown key '{}'", k), kTopKeysHint);
         continue;
       }
       if (keys.count(k)) {
@@ -157,8 +159,19 @@ class ModelParser {
     }
     if (d_.has_errors()) return std::nullopt;
 
-    if (auto T = need("kinetic_energy", "give T as an expression in the coordinates q, velocities q' and t"))
-      s.kinetic_energy = expression(*T, "kinetic_energy");
+    s.kinetic_energy = ExprField{0, "", {}};
+    if (keys.count("kinetic_energy")) s.kinetic_energy = expression(keys["kinetic_energy"], "kinetic_energy");
+    if (keys.count("bodies")) bodies(keys["bodies"], s);
+    if (!keys.count("kinetic_energy") && !keys.count("bodies"))
+      d_.error({path_, 1, 1}, "the model gives neither kinetic_energy nor bodies",
+               "add `bodies:` (particles, planar or rigid bodies) or `kinetic_energy:` T(q, q', t)");
+    s.potential_energy = ExprField{0, "", {}};
+    if (keys.count("potential_energy"))
+      s.potential_energy = expression(keys["potential_energy"], "potential_energy", kNoVelocity);
+    if (keys.count("forces")) forces(keys["forces"], s);
+    if (keys.count("torques")) torques(keys["torques"], s);
+    if (keys.count("holonomic_constraints")) holonomic(keys["holonomic_constraints"], s);
+    if (keys.count("rolling")) rolling(keys["rolling"], s);
     if (keys.count("constraints")) {
       const auto& cs = keys["constraints"];
       if (sequence(cs, "constraints")) {
@@ -252,7 +265,7 @@ class ModelParser {
           s.dependent_locs.push_back(loc(item));
         }
       }
-    } else if (!s.constraints.empty()) {
+    } else if (s.m() > 0) {
       d_.error({path_, 1, 1}, "the model has constraints but neither quasi_velocities nor dependent",
                "add `quasi_velocities:` with n - m completing rows (Eq. 19) or `dependent: [...]` (Eq. 36)");
     }
@@ -322,7 +335,8 @@ class ModelParser {
     return -1;
   }
 
-  ExprField expression(const YAML::Node& n, const char* what) {
+  // `no_velocity_reason` set: the quantity is configuration-level (positions, angles, V, f(q,t)).
+  ExprField expression(const YAML::Node& n, const char* what, const char* no_velocity_reason = nullptr) {
     ExprField f;
     f.loc = loc(n);
     if (!n.IsScalar()) {
@@ -331,7 +345,12 @@ class ModelParser {
       return f;
     }
     f.text = n.Scalar();
-    auto r = detail::parse_expression(f.text, ctx_);
+    ExprContext ctx = ctx_;
+    if (no_velocity_reason) {
+      ctx.allow_velocities = false;
+      ctx.velocities_forbidden_reason = no_velocity_reason;
+    }
+    auto r = detail::parse_expression(f.text, ctx);
     if (auto* e = std::get_if<detail::ExprError>(&r)) {
       // Quoted scalars start one column before their text.
       int shift = n.Tag() == "!" ? 1 : 0;
@@ -345,12 +364,343 @@ class ModelParser {
     return f;
   }
 
+
+  static constexpr const char* kNoVelocity =
+      "this is a configuration-level quantity, a function of the coordinates and t only: "
+      "velocities are formed from it by differentiation";
+
+  // `[ex, ex, ex]` or `[ex, ex]` (z = 0).
+  VectorField vector(const YAML::Node& n, const char* what, const char* no_velocity_reason = kNoVelocity) {
+    VectorField v;
+    v.loc = loc(n);
+    if (!n.IsSequence() || (n.size() != 2 && n.size() != 3)) {
+      d_.error(v.loc, fmt::format("the {} must be a vector of 2 or 3 expressions", what),
+               "write `[ex, ex, ex]` (space axes) or `[ex, ex]` for a vector in the x-y plane");
+      return v;
+    }
+    for (size_t i = 0; i < n.size(); ++i) {
+      ExprField f = expression(n[i], what, no_velocity_reason);
+      v.value[i] = f.value;
+      v.text.push_back(f.text);
+    }
+    return v;
+  }
+
+  // `frame: space` (default) or `frame: body`.
+  bool frame(const YAML::Node& n) {
+    if (n.IsScalar() && n.Scalar() == "body") return true;
+    if (n.IsScalar() && n.Scalar() == "space") return false;
+    d_.error(loc(n), "frame must be `space` or `body`", "vector components are in the space axes unless `frame: body`");
+    return false;
+  }
+
+  int body_index(const ModelSpec& s, const YAML::Node& n) {
+    if (!scalar(n, "a body")) return -1;
+    for (size_t i = 0; i < s.bodies.size(); ++i)
+      if (s.bodies[i].name == n.Scalar()) return static_cast<int>(i);
+    std::string names;
+    for (const auto& b : s.bodies) names += (names.empty() ? "" : ", ") + b.name;
+    d_.error(loc(n), fmt::format("'{}' is not a body", n.Scalar()),
+             names.empty() ? std::string("declare it under `bodies:`") : "declared bodies: " + names);
+    return -1;
+  }
+
+  // Keys of a mapping item, each once and from `allowed`; returns false after reporting.
+  bool item_keys(const YAML::Node& item, const std::set<std::string>& allowed, const char* what, const char* hint,
+                 std::map<std::string, YAML::Node>& out) {
+    if (!item.IsMap()) {
+      d_.error(loc(item), fmt::format("{} must be a mapping", what), hint);
+      return false;
+    }
+    bool ok = true;
+    for (auto it = item.begin(); it != item.end(); ++it) {
+      std::string k = it->first.Scalar();
+      if (!allowed.count(k)) {
+        d_.error(loc(it->first), fmt::format("unknown key '{}' in {}", k, what), hint);
+        ok = false;
+      } else if (out.count(k)) {
+        d_.error(loc(it->first), fmt::format("duplicate key '{}' in {}", k, what), "give each key once");
+        ok = false;
+      } else {
+        out[k] = it->second;
+        item_locs_[k] = loc(it->first);
+      }
+    }
+    return ok;
+  }
+
+  void bodies(const YAML::Node& list, ModelSpec& s) {
+    if (!sequence(list, "bodies")) return;
+    const char* hint =
+        "a body has name, type (particle, planar or rigid), mass, position; planar: inertia (central, about z) "
+        "and heading; rigid: inertia ([A, B, C] principal or a 3 x 3 list) and orientation";
+    for (const auto& item : list) {
+      std::map<std::string, YAML::Node> k;
+      if (!item_keys(item, {"name", "type", "mass", "position", "inertia", "heading", "orientation"}, "a body", hint, k))
+        continue;
+      Body b;
+      b.loc = loc(item);
+      if (!k.count("name") || !k.count("type") || !k.count("mass") || !k.count("position")) {
+        d_.error(b.loc, "a body needs name, type, mass and position", hint);
+        continue;
+      }
+      b.name = k["name"].Scalar();
+      if (!declare(b.name, loc(k["name"]), "body")) continue;
+      std::string type = k["type"].Scalar();
+      if (type == "particle") b.kind = BodyKind::particle;
+      else if (type == "planar") b.kind = BodyKind::planar;
+      else if (type == "rigid") b.kind = BodyKind::rigid;
+      else {
+        d_.error(loc(k["type"]), fmt::format("unknown body type '{}'", type), "type is particle, planar or rigid");
+        continue;
+      }
+      b.mass = expression(k["mass"], "mass", kNoVelocity);
+      b.position = vector(k["position"], "position");
+      auto forbid = [&](const char* key, const char* only) {
+        if (k.count(key))
+          d_.error(item_locs_[key], fmt::format("'{}' is only for {} bodies", key, only), hint);
+      };
+      auto require = [&](const char* key) {
+        if (k.count(key)) return true;
+        d_.error(b.loc, fmt::format("a {} body needs '{}'", type, key), hint);
+        return false;
+      };
+      if (b.kind == BodyKind::particle) {
+        forbid("inertia", "planar and rigid");
+        forbid("heading", "planar");
+        forbid("orientation", "rigid");
+      } else if (b.kind == BodyKind::planar) {
+        forbid("orientation", "rigid");
+        if (require("inertia")) b.planar_inertia = expression(k["inertia"], "inertia", kNoVelocity);
+        if (require("heading")) b.heading = expression(k["heading"], "heading", kNoVelocity);
+      } else {
+        forbid("heading", "planar");
+        if (require("inertia")) rigid_inertia(k["inertia"], b);
+        if (require("orientation")) orientation(k["orientation"], b);
+      }
+      s.bodies.push_back(b);
+    }
+  }
+
+  void rigid_inertia(const YAML::Node& n, Body& b) {
+    b.inertia_loc = loc(n);
+    const char* hint = "give the central inertia in body axes: `[A, B, C]` (principal) or `[[Ixx, Ixy, Ixz], [Ixy, Iyy, Iyz], "
+                       "[Ixz, Iyz, Izz]]` (symmetric)";
+    if (!n.IsSequence() || n.size() != 3) {
+      d_.error(loc(n), "the inertia of a rigid body must be a list of 3 principal moments or a 3 x 3 list", hint);
+      return;
+    }
+    bool full = n[0].IsSequence();
+    for (int i = 0; i < 3; ++i) {
+      if (!full) {
+        b.inertia[i][i] = expression(n[i], "inertia", kNoVelocity).value;
+        continue;
+      }
+      if (!n[i].IsSequence() || n[i].size() != 3) {
+        d_.error(loc(n[i]), "each row of a 3 x 3 inertia must be a list of 3 expressions", hint);
+        return;
+      }
+      for (int j = 0; j < 3; ++j) b.inertia[i][j] = expression(n[i][j], "inertia", kNoVelocity).value;
+    }
+    for (int i = 0; i < 3; ++i)
+      for (int j = i + 1; j < 3; ++j)
+        if (!(b.inertia[i][j] - b.inertia[j][i]).expand().is_zero()) {
+          d_.error(loc(n[i][j]), fmt::format("the inertia tensor is not symmetric: entry ({}, {}) differs from ({}, {})",
+                                             i + 1, j + 1, j + 1, i + 1),
+                   hint);
+          return;
+        }
+  }
+
+  void orientation(const YAML::Node& n, Body& b) {
+    const char* hint = "orientation is a list of elementary rotations applied in order, e.g. "
+                       "`[{body_z: psi}, {body_x: theta}, {body_y: phi}]`; body_x/y/z turn about the body's current "
+                       "axes, space_x/y/z about the fixed axes";
+    if (!n.IsSequence() || n.size() == 0) {
+      d_.error(loc(n), "orientation must be a list of elementary rotations", hint);
+      return;
+    }
+    for (const auto& r : n) {
+      if (!r.IsMap() || r.size() != 1) {
+        d_.error(loc(r), "each rotation is a single `axis: angle` pair", hint);
+        continue;
+      }
+      auto it = r.begin();
+      std::string key = it->first.Scalar();
+      static const std::regex axis_re("(body|space)_([xyz])");
+      std::smatch mt;
+      if (!std::regex_match(key, mt, axis_re)) {
+        d_.error(loc(it->first), fmt::format("unknown rotation axis '{}'", key), hint);
+        continue;
+      }
+      ElementaryRotation e;
+      e.body_axis = mt[1] == "body";
+      e.axis = mt[2].str()[0] - 'x';
+      e.angle = expression(it->second, "rotation angle", kNoVelocity);
+      b.orientation.push_back(e);
+    }
+  }
+
+  void forces(const YAML::Node& list, ModelSpec& s) {
+    if (!sequence(list, "forces")) return;
+    const char* hint = "a force has `force: [Fx, Fy, Fz]` and where it acts: `body` (at its mass centre, or at `offset` "
+                       "in body axes, or at `point` in space axes), or `point` alone; `frame: body` for body-axis "
+                       "components";
+    for (const auto& item : list) {
+      std::map<std::string, YAML::Node> k;
+      if (!item_keys(item, {"body", "point", "offset", "force", "frame"}, "a force", hint, k)) continue;
+      PointForce f;
+      f.loc = loc(item);
+      if (!k.count("force")) {
+        d_.error(f.loc, "a force without `force:`", hint);
+        continue;
+      }
+      if (k.count("body")) f.body = body_index(s, k["body"]);
+      if (k.count("point") && k.count("offset")) {
+        d_.error(item_locs_["offset"], "give either `point` or `offset`, not both", hint);
+        continue;
+      }
+      if (!k.count("body") && !k.count("point")) {
+        d_.error(f.loc, "a force needs a `body` or a `point`", hint);
+        continue;
+      }
+      if (k.count("body") && f.body < 0) continue;
+      if (k.count("point")) {
+        f.has_point = true;
+        f.point = vector(k["point"], "point");
+      }
+      if (k.count("offset")) f.offset = vector(k["offset"], "offset");
+      f.force = vector(k["force"], "force", nullptr);  // forces may depend on velocities (damping)
+      if (k.count("frame")) f.body_frame = frame(k["frame"]);
+      bool oriented = f.body >= 0 && s.bodies[f.body].kind != BodyKind::particle;
+      if ((f.body_frame || k.count("offset")) && !oriented) {
+        d_.error(item_locs_[k.count("offset") ? "offset" : "frame"],
+                 "body axes need a planar or rigid body (a particle or a bare point has none)", hint);
+        continue;
+      }
+      s.forces.push_back(f);
+    }
+  }
+
+  void torques(const YAML::Node& list, ModelSpec& s) {
+    if (!sequence(list, "torques")) return;
+    const char* hint = "a torque has `body` and `torque: [Mx, My, Mz]` (`frame: body` for body axes); on a planar body "
+                       "`torque: M` is about the plane normal z";
+    for (const auto& item : list) {
+      std::map<std::string, YAML::Node> k;
+      if (!item_keys(item, {"body", "torque", "frame"}, "a torque", hint, k)) continue;
+      BodyTorque m;
+      m.loc = loc(item);
+      if (!k.count("body") || !k.count("torque")) {
+        d_.error(m.loc, "a torque needs `body` and `torque`", hint);
+        continue;
+      }
+      m.body = body_index(s, k["body"]);
+      if (m.body < 0) continue;
+      const Body& b = s.bodies[m.body];
+      if (b.kind == BodyKind::particle) {
+        d_.error(loc(k["body"]), fmt::format("'{}' is a particle: a torque needs a planar or rigid body", b.name), hint);
+        continue;
+      }
+      if (k["torque"].IsScalar()) {
+        if (b.kind != BodyKind::planar) {
+          d_.error(loc(k["torque"]), "a scalar torque is only for planar bodies", hint);
+          continue;
+        }
+        ExprField e = expression(k["torque"], "torque");
+        m.torque.value = {0, 0, e.value};
+        m.torque.text = {"0", "0", e.text};
+        m.torque.loc = e.loc;
+      } else {
+        m.torque = vector(k["torque"], "torque", nullptr);
+      }
+      if (k.count("frame")) m.body_frame = frame(k["frame"]);
+      s.torques.push_back(m);
+    }
+  }
+
+  void holonomic(const YAML::Node& list, ModelSpec& s) {
+    if (!sequence(list, "holonomic_constraints")) return;
+    for (const auto& item : list) {
+      HolonomicConstraint c;
+      if (item.IsMap()) {
+        std::map<std::string, YAML::Node> k;
+        if (!item_keys(item, {"name", "expression"}, "a holonomic constraint",
+                       "a holonomic constraint has `name` (optional) and `expression` f(q,t) (meaning f = 0)", k))
+          continue;
+        if (!k.count("expression")) {
+          d_.error(loc(item), "holonomic constraint without an expression", "add `expression: f(q,t)` (meaning f = 0)");
+          continue;
+        }
+        if (k.count("name")) {
+          c.name = k["name"].Scalar();
+          if (!declare(c.name, loc(k["name"]), "constraint")) continue;
+        }
+        c.expr = expression(k["expression"], "holonomic constraint", kNoVelocity);
+      } else if (scalar(item, "a holonomic constraint")) {
+        c.expr = expression(item, "holonomic constraint", kNoVelocity);
+      } else {
+        continue;
+      }
+      s.holonomic_constraints.push_back(c);
+    }
+  }
+
+  void rolling(const YAML::Node& list, ModelSpec& s) {
+    if (!sequence(list, "rolling")) return;
+    const char* hint = "rolling has `body`, `contact: [x, y, z]` (the contact point, space axes), `directions: [[..], "
+                       "..]` (along which the material point's velocity vanishes), optional `on` (a body whose material "
+                       "point there it moves with) and `name` or `names`";
+    for (const auto& item : list) {
+      std::map<std::string, YAML::Node> k;
+      if (!item_keys(item, {"name", "names", "body", "on", "contact", "directions"}, "a rolling constraint", hint, k))
+        continue;
+      RollingConstraint r;
+      r.loc = loc(item);
+      if (!k.count("body") || !k.count("contact") || !k.count("directions")) {
+        d_.error(r.loc, "a rolling constraint needs body, contact and directions", hint);
+        continue;
+      }
+      r.body = body_index(s, k["body"]);
+      if (k.count("on")) r.on = body_index(s, k["on"]);
+      if (r.body < 0 || (k.count("on") && r.on < 0)) continue;
+      r.contact = vector(k["contact"], "contact point");
+      const auto& dirs = k["directions"];
+      if (!dirs.IsSequence() || dirs.size() == 0) {
+        d_.error(loc(dirs), "directions must be a list of vectors", hint);
+        continue;
+      }
+      for (const auto& dn : dirs) r.directions.push_back(vector(dn, "direction"));
+      if (k.count("name") && k.count("names")) {
+        d_.error(item_locs_["names"], "give either `name` or `names`", hint);
+        continue;
+      }
+      if (k.count("names")) {
+        const auto& ns = k["names"];
+        if (!ns.IsSequence() || ns.size() != r.directions.size()) {
+          d_.error(loc(ns), fmt::format("names must list one name per direction ({})", r.directions.size()), hint);
+          continue;
+        }
+        for (const auto& nn : ns)
+          if (scalar(nn, "a name") && declare(nn.Scalar(), loc(nn), "constraint")) r.names.push_back(nn.Scalar());
+      } else if (k.count("name")) {
+        std::string base = k["name"].Scalar();
+        for (size_t j = 0; j < r.directions.size(); ++j) {
+          std::string nm = r.directions.size() == 1 ? base : fmt::format("{}_{}", base, j + 1);
+          if (declare(nm, loc(k["name"]), "constraint")) r.names.push_back(nm);
+        }
+      }
+      s.rolling.push_back(r);
+    }
+  }
+
   std::string path_;
   const std::string& text_;
   Diagnostics& d_;
   ExprContext ctx_;
   std::map<std::string, SourceLoc> declared_;
   std::map<std::string, SourceLoc> key_locs_;
+  std::map<std::string, SourceLoc> item_locs_;  // keys of the mapping item being read
 };
 
 }  // namespace

@@ -4,7 +4,8 @@ set -u
 gen=$1 src=$2 pdflatex=$3
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
-for model in sled sled_dependent ntrailer/ntrailer_N2 ntrailer/ntrailer_N8; do
+for model in sled sled_dependent ntrailer/ntrailer_N2 ntrailer/ntrailer_N8 \
+    sled_bodies cartesian_pendulum double_pendulum turntable_ball rolling_disk diff_drive; do
   name=$(basename "$model")
   "$gen" "$src/models/$model.yaml" --latex-doc >"$dir/$name.tex" || { echo "FAIL: maggi-gen $model"; exit 1; }
   (cd "$dir" && "$pdflatex" -interaction=nonstopmode -halt-on-error "$name.tex" >"$name.out" 2>&1) \

@@ -2,11 +2,17 @@
 
 #include <stdexcept>
 
+#include "cartesian_pendulum.hpp"
+#include "diff_drive.hpp"
+#include "double_pendulum.hpp"
 #include "ntrailer_N1.hpp"
 #include "ntrailer_N16.hpp"
 #include "ntrailer_N4.hpp"
+#include "rolling_disk.hpp"
 #include "sled.hpp"
+#include "sled_bodies.hpp"
 #include "sled_dependent.hpp"
+#include "turntable_ball.hpp"
 
 namespace maggi::test {
 
@@ -43,6 +49,12 @@ const std::vector<EmittedModel>& emitted_models() {
       MAGGI_TEST_MODEL(ntrailer_N1, "ntrailer/ntrailer_N1.yaml"),
       MAGGI_TEST_MODEL(ntrailer_N4, "ntrailer/ntrailer_N4.yaml"),
       MAGGI_TEST_MODEL(ntrailer_N16, "ntrailer/ntrailer_N16.yaml"),
+      MAGGI_TEST_MODEL(sled_bodies, "sled_bodies.yaml"),
+      MAGGI_TEST_MODEL(cartesian_pendulum, "cartesian_pendulum.yaml"),
+      MAGGI_TEST_MODEL(double_pendulum, "double_pendulum.yaml"),
+      MAGGI_TEST_MODEL(turntable_ball, "turntable_ball.yaml"),
+      MAGGI_TEST_MODEL(rolling_disk, "rolling_disk.yaml"),
+      MAGGI_TEST_MODEL(diff_drive, "diff_drive.yaml"),
   };
   return models;
 }

@@ -5,6 +5,7 @@
 
 #include <stdexcept>
 
+#include "derive/detail/assemble.hpp"
 #include "parse/parse.hpp"
 
 namespace maggi::test {
@@ -35,13 +36,17 @@ RouthVoss::RouthVoss(const std::string& path) : impl_(new Impl) {
   auto spec = parse_model(path, d);
   if (!spec) throw std::runtime_error("Routh-Voss: cannot parse " + path + "\n" + format(d));
   Impl& I = *impl_;
+  // T, Q and the velocity-form rows from bodies and physical constraints: the assembly is shared
+  // with the code under test (tests/derive/test_assemble.cpp checks it against textbook forms).
+  auto as = detail::assemble(*spec, d);
+  if (!as) throw std::runtime_error("Routh-Voss: cannot assemble " + path + "\n" + format(d));
   I.spec = *spec;
   I.n = spec->n();
-  I.m = spec->m();
+  I.m = static_cast<int>(as->constraints.size());
   I.k = I.n - I.m;
   const auto& c = spec->coordinates;
   std::vector<ex> rows;
-  for (const auto& con : spec->constraints) rows.push_back(con.expr.value);
+  for (const auto& con : as->constraints) rows.push_back(con.expr);
   if (spec->completion == Completion::quasi_velocities) {
     for (const auto& w : spec->quasi_velocities) rows.push_back(w.expr.value);
   } else {
@@ -65,7 +70,7 @@ RouthVoss::RouthVoss(const std::string& path) : impl_(new Impl) {
     I.R0.push_back(r0);
     I.gamma.push_back(g);
   }
-  const ex& T = spec->kinetic_energy.value;
+  const ex& T = as->T;
   for (int i = 0; i < I.n; ++i) {
     ex p = T.diff(c[i].qd);
     std::vector<ex> Mi;
@@ -74,7 +79,7 @@ RouthVoss::RouthVoss(const std::string& path) : impl_(new Impl) {
     ex h = p.diff(spec->t) - T.diff(c[i].q);
     for (int j = 0; j < I.n; ++j) h += p.diff(c[j].q) * c[j].qd;
     I.h.push_back(h);
-    I.Q.push_back(spec->generalized_forces[i].value);
+    I.Q.push_back(as->Q[i]);
   }
 }
 

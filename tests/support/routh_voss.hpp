@@ -3,7 +3,9 @@
 // diff (no directional derivatives, no block solves, no CSE), and the saddle-point system
 //   [ M  -C^T ] [q'']   [ Q - h ]
 //   [ C   0   ] [lam] = [ -gamma ]
-// solved by Eigen. Only the parse stage is shared with the code under test.
+// solved by Eigen. Only the parse stage and the assembly of T, Q and the constraint rows from
+// bodies (detail::assemble, checked on its own in tests/derive/test_assemble.cpp) are shared with
+// the code under test.
 #pragma once
 #include <string>
 #include <vector>

@@ -1,6 +1,7 @@
 #pragma once
 #include <optional>
 
+#include "derive/detail/assemble.hpp"
 #include "derive/detail/steps.hpp"
 
 namespace maggi::detail {
@@ -17,7 +18,10 @@ struct QuasiVelocityMatrix {
   std::vector<SingularSet> singular;
 };
 
-std::optional<QuasiVelocityMatrix> quasi_velocity_matrix(const ModelSpec& spec, const Symbols& s,
-                                                         const std::vector<GiNaC::ex>& point_syms, Diagnostics& d);
+// `constraints` are the assembled rows (detail::assemble), in order.
+std::optional<QuasiVelocityMatrix> quasi_velocity_matrix(const ModelSpec& spec,
+                                                         const std::vector<VelocityConstraint>& constraints,
+                                                         const Symbols& s, const std::vector<GiNaC::ex>& point_syms,
+                                                         Diagnostics& d);
 
 }  // namespace maggi::detail
