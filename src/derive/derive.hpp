@@ -57,6 +57,14 @@ struct MaggiSystem {
   std::string strategy;              // how a is solved; stated in the emitted header
   std::vector<SingularSet> singular;
 
+  // d(xdot)/dx by forward differentiation through the steps (a linear pass per state direction),
+  // formed when the model is small enough for it to pay: xdot = [q', Mbar^{-1} f], so
+  // d(wdot)/dx_j = Mbar^{-1} (df/dx_j - dMbar/dx_j wdot).
+  bool jacobian_symbolic = false;
+  GiNaC::matrix dqd;                 // (n x n_state)
+  std::vector<GiNaC::matrix> dMbar;  // n_state of (k x k)
+  GiNaC::matrix df;                  // (k x n_state)
+
   // Closed forms for display and tests: everything in q, w, wdot, t (steps substituted), with
   // sin^2 + cos^2 = 1 applied. Empty when the model is too large for closed forms to be useful.
   std::vector<GiNaC::ex> qd_closed;        // (n) Eq. (20)

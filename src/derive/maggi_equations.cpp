@@ -18,6 +18,9 @@ namespace {
 // size they would be the swollen trees the kernel avoids, so they are not formed.
 constexpr int kClosedFormMaxN = 4;  // beyond, inverting a symbolically costs seconds for nothing readable
 constexpr int kClosedFormMaxOps = 400;
+// Past this (state size x steps) the symbolic Jacobian would dwarf the rhs; the header then
+// evaluates it by central differences and says so.
+constexpr long kJacobianMaxWork = 3000;
 
 // Tree size up to `limit` (counts every occurrence; stops early).
 int tree_size(const ex& e, int limit) {
@@ -76,6 +79,32 @@ class StepBuilder {
   exmap alias_;
   int counter_ = 0;
 };
+
+// Forward-mode differentiation through the named steps, one pass per state direction.
+void jacobian(MaggiSystem& S, StepBuilder& sb) {
+  const int ns = S.n + S.k;
+  if (static_cast<long>(ns) * static_cast<long>(S.steps.size()) > kJacobianMaxWork) return;
+  std::vector<ex> state;
+  for (const auto& q : S.q) state.push_back(q);
+  for (const auto& w : S.w) state.push_back(w);
+  S.dqd = matrix(S.n, ns);
+  S.df = matrix(S.k, ns);
+  S.dMbar.assign(ns, matrix(S.k, S.k));
+  const std::vector<Assignment> steps = S.steps;  // the derivative steps are appended to S.steps
+  for (int j = 0; j < ns; ++j) {
+    DirectionalDerivative dd(exmap{{state[j], 1}});
+    for (const auto& st : steps) {
+      ex d = dd(st.rhs);
+      if (!d.is_zero()) dd.set(st.lhs, sb.define(fmt::format("d{}_", j), d));
+    }
+    for (int i = 0; i < S.n; ++i) S.dqd(i, j) = dd(ex(S.qd[i]).subs(S.qd_alias));
+    for (int a = 0; a < S.k; ++a) {
+      S.df(a, j) = dd(S.f[a]);
+      for (int b = 0; b < S.k; ++b) S.dMbar[j](a, b) = dd(S.Mbar(a, b));
+    }
+  }
+  S.jacobian_symbolic = true;
+}
 
 }  // namespace
 
@@ -263,6 +292,7 @@ std::optional<MaggiSystem> derive(const ModelSpec& spec, Diagnostics& d) {
       S.I_closed.push_back(trig_normalize(e));
     }
   }
+  jacobian(S, sb);
   return S;
 }
 

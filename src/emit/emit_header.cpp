@@ -58,6 +58,8 @@ class HeaderWriter {
         sys_.n, sys_.m, sys_.k, sys_.n + sys_.k, spec_.parameters.size(), spec_.inputs.size());
     s += fmt::format("inline constexpr const char* model_name = \"{}\";\n", spec_.name);
     s += fmt::format("inline constexpr const char* formulation = \"{}\";\n", formulation());
+    s += fmt::format("inline constexpr const char* jacobian_kind = \"{}\";\n",
+                     sys_.jacobian_symbolic && sys_.k > 0 ? "symbolic" : "central-differences");
     s += quoted_array("state_names", "n_state", state_names());
     std::vector<std::string> pn, in, rn;
     for (const auto& p : spec_.parameters) pn.push_back(p.name);
@@ -91,29 +93,37 @@ class HeaderWriter {
     return s;
   }
 
+  // Fill Mbar and f from the kernel outputs at idx and solve Mbar wdot = f (Eq. 35b) by LDLT.
+  std::string mass_and_force(const Kernel& kr, size_t& idx, bool keep_factorization) const {
+    const int k = sys_.k;
+    std::string t;
+    if (k == 0) return t;
+    t += fmt::format("  Eigen::Matrix<Scalar, {0}, {0}> Mbar_;\n  Eigen::Matrix<Scalar, {0}, 1> f_;\n", k);
+    for (int a = 0; a < k; ++a)
+      for (int b = 0; b <= a; ++b) {
+        t += fmt::format("  Mbar_({}, {}) = {};\n", a, b, cpp_.print(kr.outputs[idx++]));
+        if (a != b) t += fmt::format("  Mbar_({}, {}) = Mbar_({}, {});\n", b, a, a, b);
+      }
+    for (int a = 0; a < k; ++a) t += fmt::format("  f_({}) = {};\n", a, cpp_.print(kr.outputs[idx++]));
+    t += "  // Mbar is the reduced mass matrix, symmetric positive definite: LDLT, never an inverse.\n";
+    if (keep_factorization) {
+      t += fmt::format("  const Eigen::LDLT<Eigen::Matrix<Scalar, {0}, {0}>> ldlt_(Mbar_);\n", k);
+      t += fmt::format("  const Eigen::Matrix<Scalar, {}, 1> wdot_ = ldlt_.solve(f_);\n", k);
+    } else {
+      t += fmt::format("  const Eigen::Matrix<Scalar, {}, 1> wdot_ = Mbar_.ldlt().solve(f_);\n", k);
+    }
+    return t;
+  }
+
   std::string functions(const KernelSet& ks) const {
     const int n = sys_.n, m = sys_.m, k = sys_.k;
     std::string s;
-    auto mass_and_force = [&](const Kernel& kr, size_t& idx) {
-      std::string t;
-      if (k == 0) return t;
-      t += fmt::format("  Eigen::Matrix<Scalar, {0}, {0}> Mbar_;\n  Eigen::Matrix<Scalar, {0}, 1> f_;\n", k);
-      for (int a = 0; a < k; ++a)
-        for (int b = 0; b <= a; ++b) {
-          t += fmt::format("  Mbar_({}, {}) = {};\n", a, b, cpp_.print(kr.outputs[idx++]));
-          if (a != b) t += fmt::format("  Mbar_({}, {}) = Mbar_({}, {});\n", b, a, a, b);
-        }
-      for (int a = 0; a < k; ++a) t += fmt::format("  f_({}) = {};\n", a, cpp_.print(kr.outputs[idx++]));
-      t += "  // Mbar is the reduced mass matrix, symmetric positive definite: LDLT, never an inverse.\n";
-      t += fmt::format("  const Eigen::Matrix<Scalar, {}, 1> wdot_ = Mbar_.ldlt().solve(f_);\n", k);
-      return t;
-    };
     {
       std::string tail = "  // q' = A w + A_{n+1} (Eq. 20)\n";
       size_t idx = 0;
       for (int i = 0; i < n; ++i) tail += fmt::format("  xdot_[{}] = {};\n", i, cpp_.print(ks.rhs.outputs[idx++]));
       tail += "  // Maggi's equations (35b): Mbar(q,t) wdot = f(q,w,t)\n";
-      tail += mass_and_force(ks.rhs, idx);
+      tail += mass_and_force(ks.rhs, idx, false);
       for (int a = 0; a < k; ++a) tail += fmt::format("  xdot_[{}] = wdot_({});\n", n + a, a);
       s += function(ks.rhs, "rhs", "// xdot = [q', wdot]: the kinematics (20) and Maggi's equations (35b).\n",
                     "Scalar* xdot_", tail);
@@ -122,7 +132,7 @@ class HeaderWriter {
       std::string tail;
       size_t idx = 0;
       if (m > 0) {
-        tail += mass_and_force(ks.reactions, idx);
+        tail += mass_and_force(ks.reactions, idx, false);
         tail += "  // lambda_k = I_k - Theta_k, k = 1..m (Eq. 50), at the accelerations of (35b)\n";
         size_t l0 = idx, lw = idx + m;
         for (int j = 0; j < m; ++j) {
@@ -151,12 +161,56 @@ class HeaderWriter {
                     "// a^k q' + a^k_{n+1} for k = 1..m (Eq. 4): zero up to rounding on the state.\n",
                     "[[maybe_unused]] Scalar* r_", tail);
     }
+    s += jacobian(ks);
     s += "// double overloads (the common case; no template argument needed)\n";
     s += "inline void rhs(double t, const double* x, const Parameters& p, const Inputs& u, double* xdot) {\n"
          "  rhs<double>(t, x, p, u, xdot);\n}\n";
     s += "inline void reactions(double t, const double* x, const Parameters& p, const Inputs& u, double* lambda) {\n"
          "  reactions<double>(t, x, p, u, lambda);\n}\n";
     return s;
+  }
+
+  std::string jacobian(const KernelSet& ks) const {
+    const int n = sys_.n, k = sys_.k, ns = n + k;
+    if (!sys_.jacobian_symbolic || k == 0) {
+      // Central differences of rhs, h_j = cbrt(eps) max(1, |x_j|): error O(h^2) ~ eps^(2/3).
+      std::string tail = fmt::format(
+          "  std::array<Scalar, {0}> xp_, fp_, fm_;\n"
+          "  for (int i = 0; i < {0}; ++i) xp_[i] = x_[i];\n"
+          "  const Scalar h0_ = std::cbrt(std::numeric_limits<Scalar>::epsilon());\n"
+          "  for (int j = 0; j < {0}; ++j) {{\n"
+          "    const Scalar h_ = h0_ * std::max(Scalar(1), std::abs(x_[j]));\n"
+          "    xp_[j] = x_[j] + h_;\n    rhs(t, xp_.data(), p_, u_, fp_.data());\n"
+          "    xp_[j] = x_[j] - h_;\n    rhs(t, xp_.data(), p_, u_, fm_.data());\n"
+          "    xp_[j] = x_[j];\n"
+          "    for (int i = 0; i < {0}; ++i) J_[i * {0} + j] = (fp_[i] - fm_[i]) / (2 * h_);\n  }}\n",
+          ns);
+      return function(Kernel{}, "jacobian",
+                      "// d(xdot)/dx, row-major (n_state x n_state), by central differences: the model is too large\n"
+                      "// for the symbolic Jacobian to pay (jacobian_kind says which).\n",
+                      "Scalar* J_", tail);
+    }
+    const Kernel& kr = ks.jacobian;
+    size_t idx = 0;
+    std::string tail = mass_and_force(kr, idx, true);
+    tail += "  // d(q')/dx\n";
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < ns; ++j) tail += fmt::format("  J_[{}] = {};\n", i * ns + j, cpp_.print(kr.outputs[idx++]));
+    tail += "  // d(wdot)/dx_j = Mbar^{-1} (df/dx_j - dMbar/dx_j wdot)\n";
+    tail += fmt::format("  Eigen::Matrix<Scalar, {0}, {0}> dM_;\n  Eigen::Matrix<Scalar, {0}, 1> df_;\n", k);
+    for (int j = 0; j < ns; ++j) {
+      for (int a = 0; a < k; ++a)
+        for (int b = 0; b <= a; ++b) {
+          tail += fmt::format("  dM_({}, {}) = {};\n", a, b, cpp_.print(kr.outputs[idx++]));
+          if (a != b) tail += fmt::format("  dM_({}, {}) = dM_({}, {});\n", b, a, a, b);
+        }
+      for (int a = 0; a < k; ++a) tail += fmt::format("  df_({}) = {};\n", a, cpp_.print(kr.outputs[idx++]));
+      tail += "  {\n    const Eigen::Matrix<Scalar, " + std::to_string(k) + ", 1> col_ = ldlt_.solve(df_ - dM_ * wdot_);\n";
+      for (int a = 0; a < k; ++a) tail += fmt::format("    J_[{}] = col_({});\n", (n + a) * ns + j, a);
+      tail += "  }\n";
+    }
+    return function(kr, "jacobian", "// d(xdot)/dx, row-major (n_state x n_state), symbolic (jacobian_kind says which).\n",
+                    "Scalar* J_", tail);
   }
 
   std::vector<std::string> state_names() const {
@@ -248,8 +302,10 @@ std::string emit_header(const ModelSpec& spec, const MaggiSystem& sys, const Ker
       {"M", std::to_string(sys.m)},
       {"K", std::to_string(sys.k)},
       {"STATE", join(w.state_names(), ", ")},
-      {"OPS", fmt::format("rhs {}, reactions {}, kinematics {}, kinetic_energy {}, constraint_residuals {}", ks.rhs.ops,
-                          ks.reactions.ops, ks.kinematics.ops, ks.kinetic_energy.ops, ks.constraint_residuals.ops)},
+      {"OPS", fmt::format("rhs {}, reactions {}, kinematics {}, kinetic_energy {}, constraint_residuals {}, jacobian {}",
+                          ks.rhs.ops, ks.reactions.ops, ks.kinematics.ops, ks.kinetic_energy.ops,
+                          ks.constraint_residuals.ops,
+                          sys.jacobian_symbolic ? std::to_string(ks.jacobian.ops) : std::string("(central differences)"))},
       {"NAMESPACE", spec.name},
       {"DECLARATIONS", w.declarations()},
       {"FUNCTIONS", w.functions(ks)},

@@ -22,7 +22,7 @@ KernelSet optimize(const MaggiSystem& s) {
   ks.rhs = build_kernel("rhs", rhs, s.steps);
 
   std::vector<ex> reac;
-  append_mass_and_force(s, reac);
+  if (s.m > 0) append_mass_and_force(s, reac);  // without constraints there is nothing to solve for
   for (int j = 0; j < s.m; ++j) reac.push_back(s.lambda0[j]);
   for (int j = 0; j < s.m; ++j)
     for (int b = 0; b < s.k; ++b) reac.push_back(s.lambda_w(j, b));
@@ -33,6 +33,19 @@ KernelSet optimize(const MaggiSystem& s) {
   std::vector<ex> res;
   for (const auto& r : s.residual) res.push_back(r.subs(s.qd_alias));
   ks.constraint_residuals = build_kernel("constraint_residuals", res, s.steps);
+  if (s.jacobian_symbolic) {
+    const int ns = s.n + s.k;
+    std::vector<ex> jac;
+    append_mass_and_force(s, jac);
+    for (int i = 0; i < s.n; ++i)
+      for (int j = 0; j < ns; ++j) jac.push_back(s.dqd(i, j));
+    for (int j = 0; j < ns; ++j) {
+      for (int a = 0; a < s.k; ++a)
+        for (int b = 0; b <= a; ++b) jac.push_back(s.dMbar[j](a, b));
+      for (int a = 0; a < s.k; ++a) jac.push_back(s.df(a, j));
+    }
+    ks.jacobian = build_kernel("jacobian", jac, s.steps);
+  }
   return ks;
 }
 

@@ -9,8 +9,10 @@ namespace maggi {
 //   rhs:        q' (n), Mbar lower triangle row by row (k(k+1)/2), f (k)
 //   reactions:  Mbar lower triangle, f, lambda0 (m), lambda_w row-major (m x k)
 //   kinematics: q' (n);  kinetic_energy: T;  constraint_residuals: a q' + a_t (m)
+//   jacobian:   Mbar lower, f, dq'/dx row-major (n x n_state), then per state j: dMbar_j lower
+//               triangle and df/dx_j (k); empty when the system has no symbolic Jacobian
 struct KernelSet {
-  Kernel rhs, reactions, kinematics, kinetic_energy, constraint_residuals;
+  Kernel rhs, reactions, kinematics, kinetic_energy, constraint_residuals, jacobian;
 };
 
 KernelSet optimize(const MaggiSystem& sys);

@@ -165,8 +165,9 @@ TEST_CASE("emitted rhs allocates nothing", "[generated][alloc]") {
       M.rhs(0.0, x.data(), p.data(), u.data(), xd.data());
       M.reactions(0.0, x.data(), p.data(), u.data(), lam.data());
     }
+    long after = g_allocations.load();  // read before INFO, which allocates its message
     INFO(M.name);
-    CHECK(g_allocations.load() == before);
+    CHECK(after == before);
   }
 }
 
@@ -185,5 +186,41 @@ TEST_CASE("emitted code is scalar-generic: long double and float agree with doub
     // float to its (~1e-7, with a factor 50 for the operations of the larger models).
     MAGGI_CHECK_VECTORS(xd, from_long, 1e-13, M.name + " double vs long double");
     MAGGI_CHECK_VECTORS(from_float, xd, 5e-5, M.name + " float vs double");
+  }
+}
+
+TEST_CASE("emitted Jacobian agrees with finite differences of rhs", "[generated][jacobian]") {
+  for (const auto& M : maggi::test::emitted_models()) {
+    DYNAMIC_SECTION(M.name) {
+      const int ns = M.n + M.k;
+      Draw d;
+      for (int trial = 0; trial < 5; ++trial) {
+        std::vector<double> x(ns), p = M.parameter_defaults, u(M.n_inputs);
+        for (auto& xi : x) xi = d(-1.2, 1.2);
+        for (auto& ui : u) ui = d(-2, 2);
+        std::vector<double> J(ns * ns), fd(ns * ns), fp(ns), fm(ns);
+        M.jacobian(0.1, x.data(), p.data(), u.data(), J.data());
+        // Richardson-extrapolated central differences: truncation O(h^4) = 1e-12 at h = 1e-3,
+        // rounding ~ eps/h = 1e-13; a 1e-8 tolerance (relative to the Jacobian's scale) is
+        // far below any wrong term and far above both errors.
+        for (int j = 0; j < ns; ++j) {
+          auto diff = [&](double h, std::vector<double>& out) {
+            std::vector<double> y = x;
+            y[j] = x[j] + h;
+            M.rhs(0.1, y.data(), p.data(), u.data(), fp.data());
+            y[j] = x[j] - h;
+            M.rhs(0.1, y.data(), p.data(), u.data(), fm.data());
+            out.resize(ns);
+            for (int i = 0; i < ns; ++i) out[i] = (fp[i] - fm[i]) / (2 * h);
+          };
+          std::vector<double> d1, d2;
+          diff(1e-3, d1);
+          diff(5e-4, d2);
+          for (int i = 0; i < ns; ++i) fd[i * ns + j] = (4 * d2[i] - d1[i]) / 3;
+        }
+        double tol = M.jacobian_kind == "symbolic" ? 1e-8 : 1e-6;  // central differences in the header: O(eps^(2/3))
+        MAGGI_CHECK_VECTORS(J, fd, tol, M.name + " jacobian (" + M.jacobian_kind + ")");
+      }
+    }
   }
 }

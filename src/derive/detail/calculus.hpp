@@ -14,6 +14,9 @@ class DirectionalDerivative {
  public:
   explicit DirectionalDerivative(GiNaC::exmap tangent) : tangent_(std::move(tangent)) {}
   GiNaC::ex operator()(const GiNaC::ex& e);
+  // The tangent of a further symbol (a named step); memoized results stay valid since they
+  // cannot contain a symbol defined later.
+  void set(const GiNaC::ex& symbol, const GiNaC::ex& t) { tangent_[symbol] = t; }
 
  private:
   GiNaC::exmap tangent_;
