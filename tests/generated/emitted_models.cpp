@@ -39,7 +39,11 @@ namespace maggi::test {
         },                                                                                                       \
         [](double t, const double* x, const double* p, const double* u, double* r) {                             \
           NS::constraint_residuals<double>(t, x, NS::parameters_from_array(p), NS::inputs_from_array(u), r);     \
-        }                                                                                                        \
+        },                                                                                                       \
+        [](double t, const double* x, const double* p, const double* u, double* J) {                             \
+          NS::jacobian<double>(t, x, NS::parameters_from_array(p), NS::inputs_from_array(u), J);                 \
+        },                                                                                                       \
+        NS::jacobian_kind                                                                                        \
   }
 
 const std::vector<EmittedModel>& emitted_models() {

@@ -19,6 +19,8 @@ struct EmittedModel {
   void (*rhs_float)(float t, const float* x, const float* p, const float* u, float* xdot);
   double (*kinetic_energy)(double t, const double* x, const double* p, const double* u);
   void (*constraint_residuals)(double t, const double* x, const double* p, const double* u, double* r);
+  void (*jacobian)(double t, const double* x, const double* p, const double* u, double* J);
+  std::string jacobian_kind;
 };
 
 const std::vector<EmittedModel>& emitted_models();
