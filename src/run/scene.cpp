@@ -44,8 +44,6 @@ int order_of(Method m) {
   return 0;
 }
 
-bool is_adaptive_only(Method m) { return m != Method::rk4; }
-
 namespace {
 
 std::string join(const std::vector<std::string>& v, const char* sep = ", ") {

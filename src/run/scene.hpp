@@ -19,7 +19,6 @@ inline constexpr Method kAllMethods[] = {Method::rk4, Method::dopri5, Method::rk
 const char* name_of(Method m);
 std::optional<Method> method_from_name(const std::string& name);
 int order_of(Method m);           // order of the propagated solution; 0: variable (bulirsch_stoer)
-bool is_adaptive_only(Method m);  // false: rk4 has no error estimate
 
 struct IntegratorSpec {
   Method method = Method::dopri5;
