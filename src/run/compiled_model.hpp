@@ -27,7 +27,10 @@ struct CompiledModel {
       n_inputs = 0;
   std::vector<std::string> state_names, parameter_names, input_names, reaction_names;
   std::vector<double> default_parameters, default_inputs;  // the structs' member initializers
-  bool analytic_jacobian = false;  // the header's jacobian (else the shim's central differences)
+  // the header's jacobian_kind ("symbolic", "central-differences"; "analytic" if it does not
+  // say), or the shim's central differences when the header has no jacobian
+  std::string jacobian_kind;
+  bool analytic_jacobian = false;  // a jacobian that is not a difference quotient
   Kernels<double> f64;
   Kernels<long double> f80;
   std::string library_path;

@@ -107,8 +107,7 @@ int simulate_main(int argc, char** argv) {
              session->build.directory, session->build.seconds);
   fmt::print("  compiler  {}\n", session->build_options.command_line());
   if (rs.method == Method::rosenbrock4)
-    fmt::print("  jacobian  {}\n", m.analytic_jacobian ? "the emitted analytic jacobian"
-                                                          : "central differences of rhs (the header has no jacobian)");
+    fmt::print("  jacobian  {}\n", m.jacobian_kind);
   fmt::print("  method    {}\n", describe(rs));
   fmt::print("  span      t = {:g} .. {:g}, {} outputs\n", pb.t0(), pb.t_end(), tr.t.size());
   fmt::print("  work      {} steps{}, {} rhs evaluations, {} jacobians, {:.3f} ms\n", st.steps,

@@ -199,6 +199,7 @@ int work_precision_main(int argc, char** argv) {
              pb.times.size(), pb.t0(), pb.t_end());
   fmt::print("  model      {} {} ({:.2f} s; {})\n", session->build.cache_hit ? "cached" : "compiled",
              session->build.directory, session->build.seconds, session->build_options.command_line());
+  fmt::print("  jacobian   {} (rosenbrock4)\n", pb.model->jacobian_kind);
   fmt::print("  reference  {} ({:.3f} s{})\n", ref.kind, ref.wall_s,
              ref.stats.steps ? fmt::format(", {} steps", ref.stats.steps) : "");
   fmt::print("  error = max |x - x_ref| over the grid and all states; wall = median of {} runs\n\n", opt.repeats);

@@ -126,6 +126,17 @@ TEST_CASE("the emitted sled header agrees with the hand-written one", "[contract
     INFO("lambda_1: emitted " << le[0] << ", hand " << lh[0]);
     CHECK(close(le[0], lh[0]));
     CHECK(close(emitted->f64.kinetic_energy(0.3, x, p, u), hand->f64.kinetic_energy(0.3, x, p, u)));
+    // the Jacobian: symbolic in the emitted header, by hand in the fixture; a central-difference
+    // one (for large models) is only good to ~1e-10, hence the looser bound there
+    double Je[25], Jh[25];
+    emitted->f64.jacobian(0.3, x, p, u, Je);
+    hand->f64.jacobian(0.3, x, p, u, Jh);
+    const double jtol = emitted->analytic_jacobian ? 1e-12 : 1e-7;
+    for (int i = 0; i < 25; ++i) {
+      INFO("J[" << i / 5 << "][" << i % 5 << "]: emitted " << Je[i] << ", hand " << Jh[i] << " ("
+                << emitted->jacobian_kind << ")");
+      CHECK(std::abs(Je[i] - Jh[i]) <= jtol * (1 + std::abs(Jh[i])));
+    }
     // long double kernels agree with the double ones to double precision
     long double xl[5], pl[3], ul[3], fl[5];
     for (int i = 0; i < 5; ++i) xl[i] = x[i];

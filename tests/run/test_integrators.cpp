@@ -121,11 +121,12 @@ TEST_CASE("closed form matched to 1e-10 at tight tolerance", "[integrators]") {
 
 TEST_CASE("rosenbrock4 with the analytic Jacobian takes far fewer steps on the stiff scene",
           "[integrators]") {
-  // Prefer the emitted header's jacobian; until the pipeline emits one, the hand-written header
-  // of the same model (with its analytic jacobian) stands in.
+  // The emitted header's symbolic jacobian; should the pipeline fall back to difference
+  // quotients for this model, the hand-written header of the same model stands in.
   auto model = emitted_model("models/sled_spring.yaml");
   if (!model->analytic_jacobian) {
-    WARN("the emitted sled_spring header has no jacobian: using tests/run/fixtures/sled_spring_hand.hpp");
+    WARN("the emitted sled_spring jacobian is " << model->jacobian_kind
+                                                  << ": using tests/run/fixtures/sled_spring_hand.hpp");
     model = fixture_model("sled_spring_hand.hpp");
   }
   REQUIRE(model->analytic_jacobian);
