@@ -590,7 +590,11 @@ def main():
     machine = dict(uname=' '.join(os.uname()), cpus=os.cpu_count(),
                    gxx=subprocess.run([CXX, '-dumpfullversion'], capture_output=True,
                                       text=True).stdout.strip(),
-                   load_end=os.getloadavg(), bench_wall_s=time.perf_counter() - t_start)
+                   load_end=os.getloadavg(), bench_wall_s=time.perf_counter() - t_start,
+                   git=subprocess.run(['git', '-C', ROOT, 'describe', '--always', '--dirty'],
+                                      capture_output=True, text=True).stdout.strip(),
+                   maggi_gen_mtime=(time.ctime(os.path.getmtime(bin_)) if bin_ else None),
+                   argv=sys.argv[1:])
     with open(os.path.join(outdir, 'scale.json'), 'w') as fh:
         json.dump(dict(machine=machine, maggi_gen=bin_, rows=ordered), fh, indent=1, default=str)
     svg = os.path.join(outdir, 'derive_vs_N.svg')
