@@ -93,25 +93,19 @@ class HeaderWriter {
     return s;
   }
 
-  // Fill Mbar and f from the kernel outputs at idx and solve Mbar wdot = f (Eq. 35b) by LDLT.
-  std::string mass_and_force(const Kernel& kr, size_t& idx, bool keep_factorization) const {
+  // Fill Mbar and f from the kernel outputs at idx and solve Mbar wdot = f (Eq. 35b) by LDL^T:
+  // after this, Mbar_ holds the factorization and wdot_ the accelerations.
+  std::string mass_and_force(const Kernel& kr, size_t& idx) const {
     const int k = sys_.k;
     std::string t;
     if (k == 0) return t;
-    t += fmt::format("  Eigen::Matrix<Scalar, {0}, {0}> Mbar_;\n  Eigen::Matrix<Scalar, {0}, 1> f_;\n", k);
+    t += fmt::format("  Scalar Mbar_[{0}][{0}];\n  Scalar wdot_[{0}];\n", k);
     for (int a = 0; a < k; ++a)
-      for (int b = 0; b <= a; ++b) {
-        t += fmt::format("  Mbar_({}, {}) = {};\n", a, b, cpp_.print(kr.outputs[idx++]));
-        if (a != b) t += fmt::format("  Mbar_({}, {}) = Mbar_({}, {});\n", b, a, a, b);
-      }
-    for (int a = 0; a < k; ++a) t += fmt::format("  f_({}) = {};\n", a, cpp_.print(kr.outputs[idx++]));
-    t += "  // Mbar is the reduced mass matrix, symmetric positive definite: LDLT, never an inverse.\n";
-    if (keep_factorization) {
-      t += fmt::format("  const Eigen::LDLT<Eigen::Matrix<Scalar, {0}, {0}>> ldlt_(Mbar_);\n", k);
-      t += fmt::format("  const Eigen::Matrix<Scalar, {}, 1> wdot_ = ldlt_.solve(f_);\n", k);
-    } else {
-      t += fmt::format("  const Eigen::Matrix<Scalar, {}, 1> wdot_ = Mbar_.ldlt().solve(f_);\n", k);
-    }
+      for (int b = 0; b <= a; ++b) t += fmt::format("  Mbar_[{}][{}] = {};\n", a, b, cpp_.print(kr.outputs[idx++]));
+    for (int a = 0; a < k; ++a) t += fmt::format("  wdot_[{}] = {};\n", a, cpp_.print(kr.outputs[idx++]));
+    t += "  // Mbar is the reduced mass matrix, symmetric positive definite: LDL^T, never an inverse.\n";
+    t += "  [[maybe_unused]] const bool spd_ = detail_::ldlt_factor(Mbar_);\n";
+    t += "  if (spd_) detail_::ldlt_solve(Mbar_, wdot_);\n  else detail_::poison(wdot_);\n";
     return t;
   }
 
@@ -123,8 +117,8 @@ class HeaderWriter {
       size_t idx = 0;
       for (int i = 0; i < n; ++i) tail += fmt::format("  xdot_[{}] = {};\n", i, cpp_.print(ks.rhs.outputs[idx++]));
       tail += "  // Maggi's equations (35b): Mbar(q,t) wdot = f(q,w,t)\n";
-      tail += mass_and_force(ks.rhs, idx, false);
-      for (int a = 0; a < k; ++a) tail += fmt::format("  xdot_[{}] = wdot_({});\n", n + a, a);
+      tail += mass_and_force(ks.rhs, idx);
+      for (int a = 0; a < k; ++a) tail += fmt::format("  xdot_[{}] = wdot_[{}];\n", n + a, a);
       s += function(ks.rhs, "rhs", "// xdot = [q', wdot]: the kinematics (20) and Maggi's equations (35b).\n",
                     "Scalar* xdot_", tail);
     }
@@ -132,13 +126,13 @@ class HeaderWriter {
       std::string tail;
       size_t idx = 0;
       if (m > 0) {
-        tail += mass_and_force(ks.reactions, idx, false);
+        tail += mass_and_force(ks.reactions, idx);
         tail += "  // lambda_k = I_k - Theta_k, k = 1..m (Eq. 50), at the accelerations of (35b)\n";
         size_t l0 = idx, lw = idx + m;
         for (int j = 0; j < m; ++j) {
           std::string e = cpp_.print(ks.reactions.outputs[l0 + j]);
           for (int b = 0; b < k; ++b)
-            e += fmt::format(" + ({})*wdot_({})", cpp_.print(ks.reactions.outputs[lw + j * k + b]), b);
+            e += fmt::format(" + ({})*wdot_[{}]", cpp_.print(ks.reactions.outputs[lw + j * k + b]), b);
           tail += fmt::format("  lambda_[{}] = {};\n", j, e);
         }
       }
@@ -192,22 +186,26 @@ class HeaderWriter {
     }
     const Kernel& kr = ks.jacobian;
     size_t idx = 0;
-    std::string tail = mass_and_force(kr, idx, true);
+    std::string tail = mass_and_force(kr, idx);
     tail += "  // d(q')/dx\n";
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < ns; ++j) tail += fmt::format("  J_[{}] = {};\n", i * ns + j, cpp_.print(kr.outputs[idx++]));
     tail += "  // d(wdot)/dx_j = Mbar^{-1} (df/dx_j - dMbar/dx_j wdot)\n";
-    tail += fmt::format("  Eigen::Matrix<Scalar, {0}, {0}> dM_;\n  Eigen::Matrix<Scalar, {0}, 1> df_;\n", k);
+    tail += fmt::format("  Scalar dM_[{0}][{0}];\n  Scalar col_[{0}];\n", k);
     for (int j = 0; j < ns; ++j) {
       for (int a = 0; a < k; ++a)
         for (int b = 0; b <= a; ++b) {
-          tail += fmt::format("  dM_({}, {}) = {};\n", a, b, cpp_.print(kr.outputs[idx++]));
-          if (a != b) tail += fmt::format("  dM_({}, {}) = dM_({}, {});\n", b, a, a, b);
+          tail += fmt::format("  dM_[{}][{}] = {};\n", a, b, cpp_.print(kr.outputs[idx++]));
+          if (a != b) tail += fmt::format("  dM_[{}][{}] = dM_[{}][{}];\n", b, a, a, b);
         }
-      for (int a = 0; a < k; ++a) tail += fmt::format("  df_({}) = {};\n", a, cpp_.print(kr.outputs[idx++]));
-      tail += "  {\n    const Eigen::Matrix<Scalar, " + std::to_string(k) + ", 1> col_ = ldlt_.solve(df_ - dM_ * wdot_);\n";
-      for (int a = 0; a < k; ++a) tail += fmt::format("    J_[{}] = col_({});\n", (n + a) * ns + j, a);
-      tail += "  }\n";
+      for (int a = 0; a < k; ++a) tail += fmt::format("  col_[{}] = {};\n", a, cpp_.print(kr.outputs[idx++]));
+      for (int a = 0; a < k; ++a) {
+        std::string prod;
+        for (int b = 0; b < k; ++b) prod += fmt::format(" - dM_[{}][{}]*wdot_[{}]", a, b, b);
+        tail += fmt::format("  col_[{}] = col_[{}]{};\n", a, a, prod);
+      }
+      tail += "  if (spd_) detail_::ldlt_solve(Mbar_, col_);\n  else detail_::poison(col_);\n";
+      for (int a = 0; a < k; ++a) tail += fmt::format("  J_[{}] = col_[{}];\n", (n + a) * ns + j, a);
     }
     return function(kr, "jacobian", "// d(xdot)/dx, row-major (n_state x n_state), symbolic (jacobian_kind says which).\n",
                     "Scalar* J_", tail);
