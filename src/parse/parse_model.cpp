@@ -345,12 +345,10 @@ class ModelParser {
       return f;
     }
     f.text = n.Scalar();
-    ExprContext ctx = ctx_;
-    if (no_velocity_reason) {
-      ctx.allow_velocities = false;
-      ctx.velocities_forbidden_reason = no_velocity_reason;
-    }
-    auto r = detail::parse_expression(f.text, ctx);
+    ctx_.allow_velocities = no_velocity_reason == nullptr;
+    ctx_.velocities_forbidden_reason = no_velocity_reason ? no_velocity_reason : "";
+    auto r = detail::parse_expression(f.text, ctx_);
+    ctx_.allow_velocities = true;
     if (auto* e = std::get_if<detail::ExprError>(&r)) {
       // Quoted scalars start one column before their text.
       int shift = n.Tag() == "!" ? 1 : 0;
