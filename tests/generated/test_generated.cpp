@@ -108,6 +108,8 @@ TEST_CASE("every emitted model agrees with the Routh-Voss multiplier formulation
         std::vector<double> x(M.n + M.k), p = M.parameter_defaults, u(M.n_inputs);
         for (int i = 0; i < M.n; ++i) x[i] = d(-3, 3);
         if (M.name == "sled_dependent") x[2] = d(-1.2, 1.2);  // away from its singular set
+        if (M.name == "turntable_ball") x[3] = d(-1.2, 1.2);  // cos(b) = 0: the Euler angles' singular set
+        if (M.name == "rolling_disk") x[3] = d(-1.2, 1.2);    // cos(theta) = 0: the disk flat, yaw = spin axis
         for (int b = 0; b < M.k; ++b) x[M.n + b] = d(-2, 2);
         for (auto& pi : p) pi *= d(0.7, 1.4);  // perturbed defaults keep masses and lengths positive
         for (auto& ui : u) ui = d(-3, 3);
