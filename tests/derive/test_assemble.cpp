@@ -238,3 +238,33 @@ TEST_CASE("malformed bodies, forces and constraints: file:line:col and a hint", 
     }
   }
 }
+
+TEST_CASE("explicit kinetic_energy is added to the bodies'; forces at body offsets in body axes", "[assemble]") {
+  const char* text = R"(name: mixed
+coordinates: [x, y, h]
+parameters: {m: 2, J: 3, a: 0.5, k: 7}
+inputs: [F, M]
+kinetic_energy: "k/2*h'^2"
+bodies:
+  - {name: P, type: planar, mass: m, inertia: J, position: [x, y], heading: h}
+forces:
+  - {body: P, offset: [a, 0], force: [0, F], frame: body}
+torques:
+  - {body: P, torque: [0, 0, M]}
+)";
+  maggi::Diagnostics d;
+  auto spec = maggi::parse_model_text(text, "mixed.yaml", d);
+  INFO(maggi::format(d));
+  REQUIRE(spec);
+  auto as = maggi::detail::assemble(*spec, d);
+  REQUIRE(as);
+  const auto& c = spec->coordinates;
+  ex m = spec->parameters[0].sym, J = spec->parameters[1].sym, a = spec->parameters[2].sym, k = spec->parameters[3].sym;
+  ex F = spec->inputs[0].sym, M = spec->inputs[1].sym, h = c[2].q;
+  MAGGI_CHECK_SYMBOLIC_EQUAL(as->T, k / 2 * pow(c[2].qd, 2) + m / 2 * (pow(c[0].qd, 2) + pow(c[1].qd, 2)) +
+                                        J / 2 * pow(c[2].qd, 2));
+  // F along the body y axis at the body point (a, 0): Q = (-F sin h, F cos h, a F + M).
+  MAGGI_CHECK_SYMBOLIC_EQUAL(as->Q[0], -F * sin(h));
+  MAGGI_CHECK_SYMBOLIC_EQUAL(as->Q[1], F * cos(h));
+  MAGGI_CHECK_SYMBOLIC_EQUAL(as->Q[2], a * F + M);
+}
