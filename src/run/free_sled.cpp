@@ -32,7 +32,7 @@ std::optional<FreeSled> free_sled_from(const Problem& pb, std::string* why) {
     for (int i = 0; i < 5; ++i) {
       if (std::abs(f[i] - g[i]) > 1e-12 * (1 + std::abs(g[i]))) {
         if (why)
-          *why = fmt::format("the model's {}' = {:.17g} differs from the force-free sled's {:.17g}",
+          *why = fmt::format("the model's {}' = {:.10g} differs from the force-free sled's {:.10g}",
                              m.state_names[std::size_t(i)], f[i], g[i]);
         return std::nullopt;
       }
