@@ -16,11 +16,11 @@ namespace {
 
 // Closed forms (inlined steps, trig-normalized) are for display and the symbolic tests; past this
 // size they would be the swollen trees the kernel avoids, so they are not formed.
-constexpr int kClosedFormMaxN = 4;  // beyond, inverting a symbolically costs seconds for nothing readable
+constexpr int kClosedFormMaxN = 3;  // beyond, inverting a symbolically costs seconds for nothing readable
 constexpr int kClosedFormMaxOps = 400;
 // Past this (state size x steps) the symbolic Jacobian would dwarf the rhs; the header then
 // evaluates it by central differences and says so.
-constexpr long kJacobianMaxWork = 3000;
+constexpr long kJacobianMaxWork = 1500;
 
 // Tree size up to `limit` (counts every occurrence; stops early).
 int tree_size(const ex& e, int limit) {
@@ -168,7 +168,7 @@ std::optional<MaggiSystem> derive(const ModelSpec& spec, Diagnostics& d) {
   auto plan_res = detail::plan_blocks(S.a, define);
   if (!plan_res.plan) {
     int row = plan_res.bad_rows.empty() ? 0 : plan_res.bad_rows.front();
-    SourceLoc l = row < S.m ? spec.constraints[row].expr.loc : spec.completion_loc;
+    SourceLoc l = row < S.m ? as->constraints[row].loc : spec.completion_loc;
     if (plan_res.failure == detail::PlanFailure::block_too_large) {
       d.error(l, fmt::format("a has a coupled block of {} rows; closed-form block inverses stop at {}",
                              plan_res.bad_rows.size(), detail::kMaxClosedFormBlock),

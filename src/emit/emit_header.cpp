@@ -100,9 +100,24 @@ class HeaderWriter {
     std::string t;
     if (k == 0) return t;
     t += fmt::format("  Scalar Mbar_[{0}][{0}];\n  Scalar wdot_[{0}];\n", k);
+    bool diagonal = true;
     for (int a = 0; a < k; ++a)
-      for (int b = 0; b <= a; ++b) t += fmt::format("  Mbar_[{}][{}] = {};\n", a, b, cpp_.print(kr.outputs[idx++]));
+      for (int b = 0; b <= a; ++b) {
+        if (a != b && !kr.outputs[idx].is_zero()) diagonal = false;
+        t += fmt::format("  Mbar_[{}][{}] = {};\n", a, b, cpp_.print(kr.outputs[idx++]));
+      }
     for (int a = 0; a < k; ++a) t += fmt::format("  wdot_[{}] = {};\n", a, cpp_.print(kr.outputs[idx++]));
+    if (diagonal) {
+      // The quasi-velocities decouple the inertia (Mbar diagonal by construction): divide.
+      t += "  // Mbar is diagonal for these quasi-velocities: each speed has its own equation.\n";
+      std::string cond;
+      for (int a = 0; a < k; ++a) cond += fmt::format("{}Mbar_[{}][{}] > Scalar(0)", a ? " && " : "", a, a);
+      t += fmt::format("  [[maybe_unused]] const bool spd_ = {};\n", cond);
+      t += "  if (spd_) {\n";
+      for (int a = 0; a < k; ++a) t += fmt::format("    wdot_[{0}] /= Mbar_[{0}][{0}];\n", a);
+      t += "  } else {\n    detail_::poison(wdot_);\n  }\n";
+      return t;
+    }
     t += "  // Mbar is the reduced mass matrix, symmetric positive definite: LDL^T, never an inverse.\n";
     t += "  [[maybe_unused]] const bool spd_ = detail_::ldlt_factor(Mbar_);\n";
     t += "  if (spd_) detail_::ldlt_solve(Mbar_, wdot_);\n  else detail_::poison(wdot_);\n";

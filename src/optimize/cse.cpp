@@ -278,7 +278,8 @@ size_t dag_size(const std::vector<ex>& exprs) {
   return seen.size();
 }
 
-Kernel build_kernel(const std::string& name, const std::vector<ex>& outputs, const std::vector<Assignment>& steps) {
+Kernel build_kernel(const std::string& name, const std::vector<ex>& outputs, const std::vector<Assignment>& steps,
+                    bool factor_pairs) {
   // Dead-step elimination: keep the steps the outputs reach.
   ExSet needed, seen;
   std::unordered_set<std::string> names;
@@ -304,9 +305,11 @@ Kernel build_kernel(const std::string& name, const std::vector<ex>& outputs, con
   for (const auto& o : outputs) k.outputs.push_back(cse.rebuild(o));
   for (const auto& a : k.body) k.ops += count_ops(a.rhs);
   for (const auto& o : k.outputs) k.ops += count_ops(o);
-  PairFactoring pf(k);
-  pf.start();
-  pf.run(k.ops < 20000 ? 8 : 3);
+  if (factor_pairs) {
+    PairFactoring pf(k);
+    pf.start();
+    pf.run(k.ops < 20000 ? 8 : 3);
+  }
   return k;
 }
 

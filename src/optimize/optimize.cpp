@@ -19,14 +19,14 @@ KernelSet optimize(const MaggiSystem& s) {
 
   std::vector<ex> rhs = qd;
   append_mass_and_force(s, rhs);
-  ks.rhs = build_kernel("rhs", rhs, s.steps);
+  ks.rhs = build_kernel("rhs", rhs, s.steps, true);
 
   std::vector<ex> reac;
   if (s.m > 0) append_mass_and_force(s, reac);  // without constraints there is nothing to solve for
   for (int j = 0; j < s.m; ++j) reac.push_back(s.lambda0[j]);
   for (int j = 0; j < s.m; ++j)
     for (int b = 0; b < s.k; ++b) reac.push_back(s.lambda_w(j, b));
-  ks.reactions = build_kernel("reactions", reac, s.steps);
+  ks.reactions = build_kernel("reactions", reac, s.steps, true);
 
   ks.kinematics = build_kernel("kinematics", qd, s.steps);
   ks.kinetic_energy = build_kernel("kinetic_energy", {s.T.subs(s.qd_alias)}, s.steps);
