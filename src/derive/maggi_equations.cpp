@@ -47,6 +47,8 @@ bool small(const ex& e) {
 // sin^2 + cos^2 = 1, kept only when it lowers the operation count.
 ex locally_simplified(const ex& e) {
   if (tree_size(e, 80) > 80) return e;
+  // Only sin^2 + cos^2 = 1 can shrink a product of sums here; without both there is nothing to try.
+  if (!e.has(sin(wild(0))) || !e.has(cos(wild(0))) || !is_a<mul>(e) && !is_a<add>(e)) return e;
   ex x = e.expand();
   x = x.subs(pow(cos(wild(0)), 2) == 1 - pow(sin(wild(0)), 2), subs_options::algebraic).expand();
   return count_ops(x) < count_ops(e) ? x : e;
@@ -56,8 +58,9 @@ class StepBuilder {
  public:
   explicit StepBuilder(std::vector<Assignment>& steps) : steps_(steps) {}
   // A named intermediate; small right-hand sides are propagated instead.
-  ex define(const std::string& name, const ex& rhs) {
-    ex r = locally_simplified(rhs.subs(alias_));
+  ex define(const std::string& name, const ex& rhs, bool simplify = true) {
+    ex r = rhs.subs(alias_);
+    if (simplify) r = locally_simplified(r);
     if (small(r)) return r;
     symbol s(fmt::format("{}{}_", name, counter_++));
     steps_.push_back({s, r});
@@ -95,7 +98,8 @@ void jacobian(MaggiSystem& S, StepBuilder& sb) {
     DirectionalDerivative dd(exmap{{state[j], 1}});
     for (const auto& st : steps) {
       ex d = dd(st.rhs);
-      if (!d.is_zero()) dd.set(st.lhs, sb.define(fmt::format("d{}_", j), d));
+      // not simplified: the Jacobian is off the integrator's hot path, its cost is derivation time
+      if (!d.is_zero()) dd.set(st.lhs, sb.define(fmt::format("d{}_", j), d, false));
     }
     for (int i = 0; i < S.n; ++i) S.dqd(i, j) = dd(ex(S.qd[i]).subs(S.qd_alias));
     for (int a = 0; a < S.k; ++a) {

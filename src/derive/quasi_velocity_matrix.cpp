@@ -1,7 +1,9 @@
 #include <Eigen/Dense>
 #include <fmt/format.h>
 
+#include <array>
 #include <random>
+#include <unordered_map>
 
 #include "derive/detail/calculus.hpp"
 #include "derive/detail/quasi_velocity_matrix.hpp"
@@ -25,24 +27,45 @@ bool linear_row(const ex& row, const Symbols& s, std::vector<ex>& coeffs, ex& of
 
 namespace {
 
-// Numerical rank of the first `rows` rows at a few random configurations: a structural property
-// of the model should hold at all of them, so the largest rank seen counts.
-int numeric_rank(const std::vector<std::vector<ex>>& rows, const std::vector<ex>& point_syms, int n) {
-  std::mt19937 rng(12345);
-  std::uniform_real_distribution<double> dist(0.3, 1.7);
-  int best = 0;
-  for (int trial = 0; trial < 3; ++trial) {
-    exmap values;
-    for (const auto& sy : point_syms) values[sy] = dist(rng);
-    Eigen::MatrixXd M(rows.size(), n);
-    for (size_t r = 0; r < rows.size(); ++r)
-      for (int c = 0; c < n; ++c) M(r, c) = evaluate(rows[r][c], values);
-    Eigen::FullPivLU<Eigen::MatrixXd> lu(M);
-    lu.setThreshold(1e-10);
-    best = std::max(best, static_cast<int>(lu.rank()));
+// Numerical rank of `rows` at three random configurations: a structural property of the model
+// should hold at all of them, so the largest rank seen counts. Entry values are cached, since the
+// checks are repeated as rows are added.
+class RankProbe {
+ public:
+  explicit RankProbe(const std::vector<ex>& point_syms) {
+    std::mt19937 rng(12345);
+    std::uniform_real_distribution<double> dist(0.3, 1.7);
+    for (auto& pt : points_)
+      for (const auto& sy : point_syms) pt[sy] = dist(rng);
   }
-  return best;
-}
+  int rank(const std::vector<std::vector<ex>>& rows, int n) {
+    int best = 0;
+    for (int trial = 0; trial < kTrials; ++trial) {
+      Eigen::MatrixXd M(rows.size(), n);
+      for (size_t r = 0; r < rows.size(); ++r)
+        for (int c = 0; c < n; ++c) M(r, c) = value(rows[r][c], trial);
+      Eigen::FullPivLU<Eigen::MatrixXd> lu(M);
+      lu.setThreshold(1e-10);
+      best = std::max(best, static_cast<int>(lu.rank()));
+    }
+    return best;
+  }
+
+ private:
+  static constexpr int kTrials = 3;
+  double value(const ex& e, int trial) {
+    if (is_a<numeric>(e)) return ex_to<numeric>(e).to_double();
+    auto it = cache_.find(e);
+    if (it == cache_.end()) {
+      std::array<double, kTrials> v{};
+      for (int k = 0; k < kTrials; ++k) v[k] = evaluate(e, points_[k]);
+      it = cache_.emplace(e, v).first;
+    }
+    return it->second[trial];
+  }
+  std::array<exmap, kTrials> points_;
+  std::unordered_map<ex, std::array<double, kTrials>, std::hash<ex>, ex_is_equal> cache_;
+};
 
 }  // namespace
 
@@ -52,6 +75,7 @@ std::optional<QuasiVelocityMatrix> quasi_velocity_matrix(const ModelSpec& spec,
                                                          Diagnostics& d) {
   const int n = spec.n(), m = static_cast<int>(constraints.size());
   QuasiVelocityMatrix out;
+  RankProbe probe(point_syms);
   std::vector<std::vector<ex>> rows;
   std::vector<ex> offsets;
   for (int k = 0; k < m; ++k) {
@@ -72,7 +96,7 @@ std::optional<QuasiVelocityMatrix> quasi_velocity_matrix(const ModelSpec& spec,
     }
     rows.push_back(c);
     offsets.push_back(off);
-    if (numeric_rank(rows, point_syms, n) < k + 1) {
+    if (probe.rank(rows, n) < k + 1) {
       d.error(f.loc,
               k == 0 ? std::string("constraint is degenerate")
                      : fmt::format("constraints are dependent: constraint {} is a combination of the ones before it", k + 1),
@@ -99,7 +123,7 @@ std::optional<QuasiVelocityMatrix> quasi_velocity_matrix(const ModelSpec& spec,
       }
       rows.push_back(c);
       offsets.push_back(off);
-      if (numeric_rank(rows, point_syms, n) < m + j + 1) {
+      if (probe.rank(rows, n) < m + j + 1) {
         d.error(w.expr.loc, fmt::format("quasi-velocity '{}' leaves the matrix a singular", w.name),
                 "each completing row must be independent of the constraints and of the rows before it (Eq. 19); "
                 "e.g. do not repeat a constraint direction");
@@ -129,7 +153,7 @@ std::optional<QuasiVelocityMatrix> quasi_velocity_matrix(const ModelSpec& spec,
         for (int j = 0; j < m; ++j) r[j] = adep(k, j);
         dep_rows.push_back(r);
       }
-      singular = numeric_rank(dep_rows, point_syms, m) < m;
+      singular = probe.rank(dep_rows, m) < m;
     }
     if (singular) {
       std::string names;
