@@ -8,6 +8,7 @@
 #include <random>
 
 #include "emitted_models.hpp"
+#include "support/allocation_counter.hpp"
 #include "support/routh_voss.hpp"
 #include "support/tolerance.hpp"
 
@@ -15,8 +16,6 @@ using maggi::test::emitted_model;
 using maggi::test::EmittedModel;
 
 namespace {
-
-std::atomic<long> g_allocations{0};
 
 struct Draw {
   std::mt19937 rng{20261214};
@@ -41,14 +40,6 @@ void sled_by_hand(const double* x, double m, double I, double s, double X, doubl
 
 }  // namespace
 
-// Counting allocations for the no-heap test.
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 TEST_CASE("emitted sled agrees with the paper's (84)-(86) at random states", "[generated][sled]") {
   const EmittedModel& M = emitted_model("sled");
@@ -162,12 +153,12 @@ TEST_CASE("emitted rhs allocates nothing", "[generated][alloc]") {
   for (const auto& M : maggi::test::emitted_models()) {
     std::vector<double> x(M.n + M.k, 0.3), xd(M.n + M.k), p = M.parameter_defaults, u(M.n_inputs, 0.1);
     std::vector<double> lam(std::max(M.m, 1));
-    long before = g_allocations.load();
+    long before = maggi::test::allocation_count();
     for (int i = 0; i < 10; ++i) {
       M.rhs(0.0, x.data(), p.data(), u.data(), xd.data());
       M.reactions(0.0, x.data(), p.data(), u.data(), lam.data());
     }
-    long after = g_allocations.load();  // read before INFO, which allocates its message
+    long after = maggi::test::allocation_count();  // read before INFO, which allocates its message
     INFO(M.name);
     CHECK(after == before);
   }

@@ -7,8 +7,9 @@ add_executable(test_run
   test_scene.cpp
   test_compile_cache.cpp
   test_integrators.cpp
-  test_commands.cpp)
-target_include_directories(test_run PRIVATE ${CATCH2_INCLUDE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+  test_commands.cpp
+  ${PROJECT_SOURCE_DIR}/tests/support/allocation_counter.cpp)
+target_include_directories(test_run PRIVATE ${CATCH2_INCLUDE_DIR} ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(test_run PRIVATE maggi_run maggi_core fmt::fmt)
 target_compile_definitions(test_run PRIVATE
   MAGGI_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 
+#include "support/allocation_counter.hpp"
+
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
@@ -152,17 +154,7 @@ TEST_CASE("explicit steps beyond the stability limit are reported, not returned"
 }
 
 
-// Every heap allocation in this test program, counted (habit: no allocation per step).
-namespace {
-std::atomic<long> g_allocations{0};
-}
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+// Heap allocations are counted by tests/support/allocation_counter.cpp (no allocation per step).
 
 TEST_CASE("integration allocates nothing per step", "[integrators]") {
   // Setup (workspace, steppers' one-time resize, the trajectory) allocates a fixed amount; the
@@ -173,9 +165,9 @@ TEST_CASE("integration allocates nothing per step", "[integrators]") {
   const FreeSledCase fs = free_sled_case(0.1);
   const auto allocations = [&](const RunSettings& rs, long* steps) {
     Trajectory<double> tr;
-    const long before = g_allocations;
+    const long before = maggi::test::allocation_count();
     *steps = integrate(fs.pb, rs, tr).steps;
-    return g_allocations - before;
+    return maggi::test::allocation_count() - before;
   };
   const std::pair<RunSettings, RunSettings> pairs[] = {
       {fixed(Method::rk4, 0.1), fixed(Method::rk4, 0.001)},
