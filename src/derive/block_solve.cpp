@@ -197,8 +197,7 @@ std::string describe(const BlockPlan& plan, const GiNaC::lst& config_syms) {
   int divisions = 0;
   for (const auto& d : plan.det)
     if (!free_of(d, config_syms)) ++divisions;
-  std::string s = fmt::format("block-triangular solve of a: {} diagonal blocks (largest {}), closed-form block "
-                              "inverses, ",
+  std::string s = fmt::format("block-triangular, {} diagonal blocks (largest {}) inverted in closed form; ",
                               plan.cols.size(), *std::max_element(sizes.begin(), sizes.end()));
   s += divisions == 0 ? "no pivot depends on q or t (no division by a function of the configuration)"
                       : fmt::format("{} pivot determinants depend on q (see singular sets)", divisions);

@@ -116,8 +116,9 @@ int run_pipeline(const Options& opt, std::ostream& out, Diagnostics& diags) {
     out << fmt::format("maggi-gen {}: {} -> model '{}'\n", kVersion, opt.model, sys->name);
     std::vector<std::string> qn;
     for (const auto& c : spec->coordinates) qn.push_back(c.name);
-    out << fmt::format("  n = {} coordinates ({}), m = {} constraints, {} independent speeds ({})\n", sys->n, names(qn),
-                       sys->m, sys->k, names(sys->speed_names));
+    auto plural = [](int k, const char* word) { return fmt::format("{} {}{}", k, word, k == 1 ? "" : "s"); };
+    out << fmt::format("  n = {} ({}), m = {}, {} ({})\n", plural(sys->n, "coordinate"), names(qn),
+                       plural(sys->m, "constraint"), plural(sys->k, "independent speed"), names(sys->speed_names));
     out << "  solve of a: " << sys->strategy << "\n";
     if (sys->singular.empty()) out << "  singular sets: none\n";
     for (const auto& s : sys->singular) out << "  singular set: " << s.what << " vanishes where " << s.expression << " = 0\n";
