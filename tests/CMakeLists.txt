@@ -23,13 +23,15 @@ function(maggi_generate out_var model)
   get_filename_component(stem ${model} NAME_WE)
   set(header ${MAGGI_GENERATED_DIR}/${stem}.hpp)
   add_custom_command(OUTPUT ${header}
-    COMMAND maggi-gen ${PROJECT_SOURCE_DIR}/models/${model} -o ${header} --quiet
+    COMMAND maggi-gen ${PROJECT_SOURCE_DIR}/models/${model} -o ${header} --quiet ${ARGN}
     DEPENDS maggi-gen ${PROJECT_SOURCE_DIR}/models/${model}
     COMMENT "maggi-gen ${model}")
   set(${out_var} ${${out_var}} ${header} PARENT_SCOPE)
 endfunction()
 set(headers)
-foreach(model sled.yaml sled_dependent.yaml ntrailer/ntrailer_N1.yaml ntrailer/ntrailer_N4.yaml ntrailer/ntrailer_N16.yaml
+# N = 16 with a low split threshold, so the part-function form of large kernels is checked too.
+maggi_generate(headers ntrailer/ntrailer_N16.yaml --split-at 300)
+foreach(model sled.yaml sled_dependent.yaml ntrailer/ntrailer_N1.yaml ntrailer/ntrailer_N4.yaml
               sled_bodies.yaml cartesian_pendulum.yaml double_pendulum.yaml turntable_ball.yaml rolling_disk.yaml
               diff_drive.yaml)
   maggi_generate(headers ${model})

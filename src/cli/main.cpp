@@ -31,6 +31,10 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"parse", "derive", "optimize", "emit"}));
   app.add_option("--stats", opt.stats, "write timings, operation counts and peak memory as JSON here");
   app.add_flag("-q,--quiet", opt.quiet, "no summary on stdout");
+  app.add_option("--split-at", opt.split_at,
+                 "emit functions with more temporaries than this as part functions (faster to compile)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

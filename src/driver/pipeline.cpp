@@ -149,7 +149,7 @@ int run_pipeline(const Options& opt, std::ostream& out, Diagnostics& diags) {
   auto t3 = Clock::now();
   std::string header, latex;
   try {
-    if (!opt.output.empty() || opt.stop_after == Stage::emit) header = emit_header(*spec, *sys, ks);
+    if (!opt.output.empty() || opt.stop_after == Stage::emit) header = emit_header(*spec, *sys, ks, opt.split_at);
     if (opt.latex || opt.latex_doc) latex = emit_latex(*spec, *sys, opt.latex_doc);
   } catch (const std::exception& e) {
     diags.error({opt.model, 0, 0}, std::string("emission failed: ") + e.what(), "this is a bug in maggi-gen");

@@ -19,6 +19,7 @@ struct Options {
   std::optional<Stage> stop_after;
   std::string stats;             // --stats FILE.json
   bool quiet = false;            // no summary
+  int split_at = 1500;           // kernels with more temporaries are emitted as part functions
 };
 
 enum ExitCode { kOk = 0, kModelError = 1, kUsageError = 2, kIoError = 3 };

@@ -11,7 +11,9 @@ namespace maggi {
 
 inline constexpr const char* kVersion = "0.1.0";
 
-std::string emit_header(const ModelSpec& spec, const MaggiSystem& sys, const KernelSet& ks);
+// Kernels with more than split_at temporaries are emitted as part functions filling a workspace
+// array (g++ time grows faster than linearly with the size of one function).
+std::string emit_header(const ModelSpec& spec, const MaggiSystem& sys, const KernelSet& ks, int split_at = 1500);
 std::string emit_latex(const ModelSpec& spec, const MaggiSystem& sys, bool standalone_document);
 
 }  // namespace maggi

@@ -39,7 +39,8 @@ std::string quoted_array(const std::string& name, const std::string& size, const
 
 class HeaderWriter {
  public:
-  HeaderWriter(const ModelSpec& spec, const MaggiSystem& sys) : spec_(spec), sys_(sys), cpp_(namer()) {}
+  HeaderWriter(const ModelSpec& spec, const MaggiSystem& sys, size_t split_at)
+      : spec_(spec), sys_(sys), cpp_(namer()), split_at_(split_at) {}
 
   std::string declarations() const {
     std::string s;
@@ -78,16 +79,49 @@ class HeaderWriter {
     return s;
   }
 
+  // Names of the temporaries of the kernel about to be printed: locals, or for a large kernel
+  // entries of a workspace array filled by part functions (one huge function is what makes g++
+  // slow: its time grows faster than linearly with the size of a function).
+  void begin(const Kernel& k) const {
+    split_names_.clear();
+    if (k.body.size() <= split_at_) return;
+    for (size_t i = 0; i < k.body.size(); ++i) split_names_[k.body[i].lhs] = fmt::format("v_[{}]", i);
+  }
+
   std::string function(const Kernel& k, const std::string& name, const std::string& doc, const std::string& out_param,
                        const std::string& tail, const std::string& ret = "void") const {
-    std::string s = doc;
-    s += fmt::format(
-        "template <class Scalar>\n{} {}([[maybe_unused]] Scalar t, [[maybe_unused]] const Scalar* x_,\n"
-        "    [[maybe_unused]] const BasicParameters<Scalar>& p_, [[maybe_unused]] const BasicInputs<Scalar>& u_{}) {{\n",
-        ret, name, out_param.empty() ? "" : ", " + out_param);
+    const std::string params =
+        "[[maybe_unused]] Scalar t, [[maybe_unused]] const Scalar* x_,\n"
+        "    [[maybe_unused]] const BasicParameters<Scalar>& p_, [[maybe_unused]] const BasicInputs<Scalar>& u_";
+    std::string s, calls;
+    const bool split = !split_names_.empty();
+    if (split) {
+      for (size_t start = 0, part = 0; start < k.body.size(); start += split_at_, ++part) {
+        size_t end = std::min(k.body.size(), start + split_at_);
+        std::vector<ex> rhs;
+        for (size_t i = start; i < end; ++i) rhs.push_back(k.body[i].rhs);
+        s += fmt::format("namespace detail_ {{\ntemplate <class Scalar>\nvoid {}_part{}({}, Scalar* v_) {{\n", name, part,
+                         params);
+        s += unpack(rhs);
+        for (size_t i = start; i < end; ++i) s += fmt::format("  v_[{}] = {};\n", i, cpp_.print(k.body[i].rhs));
+        s += "}\n}  // namespace detail_\n\n";
+        calls += fmt::format("  detail_::{}_part{}(t, x_, p_, u_, v_);\n", name, part);
+      }
+    }
+    s += doc;
+    s += fmt::format("template <class Scalar>\n{} {}({}{}) {{\n", ret, name, params, out_param.empty() ? "" : ", " + out_param);
     s += fmt::format("  // {} temporaries, {} operations\n", k.body.size(), k.ops);
-    s += unpack(k);
-    for (const auto& a : k.body) s += fmt::format("  const Scalar {} = {};\n", a.lhs.get_name(), cpp_.print(a.rhs));
+    if (split) {
+      s += unpack(k.outputs);
+      s += fmt::format("  // the temporaries, computed in {} parts\n  Scalar v_[{}];\n", (k.body.size() + split_at_ - 1) / split_at_, k.body.size());
+      s += calls;
+    } else {
+      std::vector<ex> all;
+      for (const auto& a : k.body) all.push_back(a.rhs);
+      for (const auto& o : k.outputs) all.push_back(o);
+      s += unpack(all);
+      for (const auto& a : k.body) s += fmt::format("  const Scalar {} = {};\n", a.lhs.get_name(), cpp_.print(a.rhs));
+    }
     s += tail;
     s += "}\n\n";
     return s;
@@ -128,6 +162,7 @@ class HeaderWriter {
     const int n = sys_.n, m = sys_.m, k = sys_.k;
     std::string s;
     {
+      begin(ks.rhs);
       std::string tail = "  // q' = A w + A_{n+1} (Eq. 20)\n";
       size_t idx = 0;
       for (int i = 0; i < n; ++i) tail += fmt::format("  xdot_[{}] = {};\n", i, cpp_.print(ks.rhs.outputs[idx++]));
@@ -138,6 +173,7 @@ class HeaderWriter {
                     "Scalar* xdot_", tail);
     }
     {
+      begin(ks.reactions);
       std::string tail;
       size_t idx = 0;
       if (m > 0) {
@@ -156,13 +192,16 @@ class HeaderWriter {
                     "[[maybe_unused]] Scalar* lambda_", tail);
     }
     {
+      begin(ks.kinematics);
       std::string tail;
       for (int i = 0; i < n; ++i) tail += fmt::format("  qdot_[{}] = {};\n", i, cpp_.print(ks.kinematics.outputs[i]));
       s += function(ks.kinematics, "kinematics", "// q' = A w + A_{n+1} (Eq. 20).\n", "Scalar* qdot_", tail);
     }
+    begin(ks.kinetic_energy);
     s += function(ks.kinetic_energy, "kinetic_energy", "// T at the state.\n", "",
                   fmt::format("  return {};\n", cpp_.print(ks.kinetic_energy.outputs[0])), "Scalar");
     {
+      begin(ks.constraint_residuals);
       std::string tail;
       for (int j = 0; j < m; ++j)
         tail += fmt::format("  r_[{}] = {};\n", j, cpp_.print(ks.constraint_residuals.outputs[j]));
@@ -182,6 +221,7 @@ class HeaderWriter {
   std::string jacobian(const KernelSet& ks) const {
     const int n = sys_.n, k = sys_.k, ns = n + k;
     if (!sys_.jacobian_symbolic || k == 0) {
+      begin(Kernel{});
       // Central differences of rhs, h_j = cbrt(eps) max(1, |x_j|): error O(h^2) ~ eps^(2/3).
       std::string tail = fmt::format(
           "  std::array<Scalar, {0}> xp_, fp_, fm_;\n"
@@ -200,6 +240,7 @@ class HeaderWriter {
                       "Scalar* J_", tail);
     }
     const Kernel& kr = ks.jacobian;
+    begin(kr);
     size_t idx = 0;
     std::string tail = mass_and_force(kr, idx);
     tail += "  // d(q')/dx\n";
@@ -261,10 +302,9 @@ class HeaderWriter {
     return s;
   }
 
-  std::string unpack(const Kernel& k) const {
+  std::string unpack(const std::vector<ex>& exprs) const {
     SymSet seen, used;
-    for (const auto& a : k.body) used_symbols(a.rhs, seen, used);
-    for (const auto& o : k.outputs) used_symbols(o, seen, used);
+    for (const auto& e : exprs) used_symbols(e, seen, used);
     std::string s;
     for (int i = 0; i < sys_.n; ++i)
       if (used.count(sys_.q[i])) s += fmt::format("  const Scalar {} = x_[{}];\n", spec_.coordinates[i].name, i);
@@ -278,12 +318,17 @@ class HeaderWriter {
   }
 
   SymbolNamer namer() const {
-    return [](const symbol& s) { return s.get_name(); };
+    return [this](const symbol& s) {
+      auto it = split_names_.find(s);
+      return it != split_names_.end() ? it->second : s.get_name();
+    };
   }
 
   const ModelSpec& spec_;
   const MaggiSystem& sys_;
   CppPrinter cpp_;
+  size_t split_at_;
+  mutable std::unordered_map<ex, std::string, std::hash<ex>, ex_is_equal> split_names_;
 };
 
 std::string comment_lines(const std::string& text) {
@@ -296,8 +341,8 @@ std::string comment_lines(const std::string& text) {
 
 }  // namespace
 
-std::string emit_header(const ModelSpec& spec, const MaggiSystem& sys, const KernelSet& ks) {
-  HeaderWriter w(spec, sys);
+std::string emit_header(const ModelSpec& spec, const MaggiSystem& sys, const KernelSet& ks, int split_at) {
+  HeaderWriter w(spec, sys, static_cast<size_t>(std::max(split_at, 1)));
   std::vector<std::string> singular;
   for (const auto& s : sys.singular) {
     CppPrinter p([](const symbol& x) { return x.get_name(); });

@@ -72,8 +72,7 @@ std::string broken(const Tex& tex, const ex& e) {
   for (size_t i = 0; i < e.nops(); ++i) {
     std::string t = tex(e.op(i));
     bool neg = !t.empty() && t[0] == '-';
-    if (i > 0 && i % kTermsPerLine == 0) s += " \\
-&\quad ";
+    if (i > 0 && i % kTermsPerLine == 0) s += " \\\\\n&\\quad ";
     if (i == 0) s += t;
     else s += neg ? " - " + t.substr(1) : " + " + t;
   }
