@@ -8,10 +8,11 @@ import csv
 import sys
 
 LEVELS = (1e-4, 1e-8, 1e-12)
-MAGGI = ["rk4", "dopri5", "rkf78", "bulirsch_stoer", "rosenbrock4"]
+MAGGI = ["rk4", "dopri5", "rkf78", "bulirsch_stoer", "rosenbrock4", "cvode_adams", "cvode_bdf"]
 SCIPY = ["RK45", "DOP853", "LSODA", "Radau"]
 # comparable pairs: same method (Dormand-Prince 5(4)), high order explicit, implicit stiff
-PAIRS = [("RK45", "dopri5"), ("DOP853", "rkf78"), ("DOP853", "bulirsch_stoer"), ("Radau", "rosenbrock4")]
+PAIRS = [("RK45", "dopri5"), ("DOP853", "rkf78"), ("DOP853", "bulirsch_stoer"), ("Radau", "rosenbrock4"),
+         ("LSODA", "cvode_adams")]
 
 
 def best_times(rows, nfev_key, ok):

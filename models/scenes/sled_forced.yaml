@@ -17,5 +17,5 @@ output_interval: 0.05
 outputs: [state, reactions, energy, residuals]
 integrator: {method: dopri5, rtol: 1e-9, atol: 1e-12}
 work_precision:
-  methods: [rk4, dopri5, rkf78, bulirsch_stoer, rosenbrock4]
+  methods: [rk4, dopri5, rkf78, bulirsch_stoer, rosenbrock4, cvode_adams, cvode_bdf]
   repeats: 3

@@ -13,6 +13,8 @@ outputs: [state, reactions, energy, residuals]
 integrator: {method: dopri5, rtol: 1e-10, atol: 1e-13}
 analytic: free_sled
 work_precision:
-  methods: [rk4, dopri5, rkf78, bulirsch_stoer, rosenbrock4]
+  methods: [rk4, dopri5, rkf78, bulirsch_stoer, rosenbrock4, cvode_adams, cvode_bdf]
+  # the SciPy script's 1e-3 .. 1e-13 and one more: CVODE's error test needs 1e-14 for a global 1e-12
+  rtol: [1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12, 1e-13, 1e-14]
   repeats: 5
   atol_ratio: 1e-3          # atol = 1e-3 rtol, as the SciPy baseline

@@ -12,7 +12,7 @@ output_interval: 0.1
 outputs: [state, reactions, energy, residuals]
 integrator: {method: rosenbrock4, rtol: 1e-8, atol: 1e-11}
 work_precision:
-  methods: [dopri5, rosenbrock4]
+  methods: [dopri5, rosenbrock4, cvode_bdf]
   rtol: [1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10]
   repeats: 3
   # no closed form: a long-double rosenbrock4 run (steps onto every output time) is the reference

@@ -1,9 +1,17 @@
 # maggi_run: compile an emitted header into a shared object, load it, integrate scenes
 # (Boost.Odeint), work-precision. The CLI links it for `simulate` and `work-precision`.
 find_package(Boost 1.66 REQUIRED)  # header-only: Odeint, uBLAS (rosenbrock4), Math (quadrature)
+# SUNDIALS CVODE (Debian's libsundials-dev) for cvode_adams and cvode_bdf
+find_path(SUNDIALS_INCLUDE_DIR cvode/cvode.h REQUIRED)
+set(maggi_sundials_libs)
+foreach(lib sundials_cvode sundials_nvecserial sundials_sunlinsoldense sundials_sunmatrixdense)
+  find_library(SUNDIALS_${lib}_LIBRARY NAMES ${lib} REQUIRED)
+  list(APPEND maggi_sundials_libs ${SUNDIALS_${lib}_LIBRARY})
+endforeach()
 
 add_library(maggi_run STATIC
   compiled_model.cpp
+  cvode.cpp
   free_sled.cpp
   integrate.cpp
   model_source.cpp
@@ -16,7 +24,8 @@ add_library(maggi_run STATIC
 # headers are included as "run/..." like the stages' ("driver/...")
 target_include_directories(maggi_run PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(maggi_run PUBLIC maggi_core PRIVATE Boost::headers CLI11::CLI11 fmt::fmt
-                      yaml-cpp Eigen3::Eigen ${CMAKE_DL_LIBS})
+                      yaml-cpp Eigen3::Eigen ${maggi_sundials_libs} ${CMAKE_DL_LIBS})
+target_include_directories(maggi_run SYSTEM PRIVATE ${SUNDIALS_INCLUDE_DIR})
 maggi_warnings(maggi_run)
 # Boost 1.74's uBLAS (needed by odeint's rosenbrock4) calls std::allocator::construct, removed in
 # C++20: this one file is compiled as C++17 (its interface, integrate.hpp, is plain C++17).

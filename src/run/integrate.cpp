@@ -1,4 +1,5 @@
 #include "run/integrate.hpp"
+#include "run/cvode.hpp"
 
 #ifndef BOOST_UBLAS_NDEBUG
 #define BOOST_UBLAS_NDEBUG 1
@@ -8,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 #include <boost/numeric/odeint.hpp>
 #include <boost/numeric/odeint/stepper/rosenbrock4.hpp>
@@ -252,7 +254,9 @@ void explicit_method(Evaluator<S>& ev, const RunSettings& rs, State& x, const st
       }
       return;
     }
-    case Method::rosenbrock4: break;
+    case Method::rosenbrock4:
+    case Method::cvode_adams:
+    case Method::cvode_bdf: break;
   }
 }
 
@@ -298,7 +302,13 @@ RunStats integrate(const Problem& pb, const RunSettings& rs, Trajectory<S>& out)
     throw IntegrationError("rk4 needs a fixed step size", pb.t0());
 
   const auto start = std::chrono::steady_clock::now();
-  if (rs.method == Method::rosenbrock4) {
+  if (is_cvode(rs.method)) {
+    if constexpr (std::is_same_v<S, double>)
+      integrate_cvode(pb, rs, out, stats);
+    else
+      throw IntegrationError(fmt::format("{} runs in double only (SUNDIALS' realtype)", name_of(rs.method)),
+                             pb.t0());
+  } else if (rs.method == Method::rosenbrock4) {
     ublas::vector<S> x(static_cast<std::size_t>(n));
     for (int i = 0; i < n; ++i) x[std::size_t(i)] = S(pb.x0[std::size_t(i)]);
     rosenbrock_method(ev, rs, x, times, rec, stats);

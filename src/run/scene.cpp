@@ -23,6 +23,8 @@ const char* name_of(Method m) {
     case Method::rkf78: return "rkf78";
     case Method::bulirsch_stoer: return "bulirsch_stoer";
     case Method::rosenbrock4: return "rosenbrock4";
+    case Method::cvode_adams: return "cvode_adams";
+    case Method::cvode_bdf: return "cvode_bdf";
   }
   return "?";
 }
@@ -40,6 +42,8 @@ int order_of(Method m) {
     case Method::rkf78: return 8;
     case Method::bulirsch_stoer: return 0;
     case Method::rosenbrock4: return 4;
+    case Method::cvode_adams: return 0;
+    case Method::cvode_bdf: return 0;
   }
   return 0;
 }

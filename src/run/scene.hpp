@@ -13,12 +13,14 @@
 
 namespace maggi::run {
 
-enum class Method { rk4, dopri5, rkf78, bulirsch_stoer, rosenbrock4 };
-inline constexpr Method kAllMethods[] = {Method::rk4, Method::dopri5, Method::rkf78,
-                                         Method::bulirsch_stoer, Method::rosenbrock4};
+enum class Method { rk4, dopri5, rkf78, bulirsch_stoer, rosenbrock4, cvode_adams, cvode_bdf };
+inline constexpr Method kAllMethods[] = {Method::rk4,         Method::dopri5,      Method::rkf78,
+                                         Method::bulirsch_stoer, Method::rosenbrock4, Method::cvode_adams,
+                                         Method::cvode_bdf};
+inline constexpr bool is_cvode(Method m) { return m == Method::cvode_adams || m == Method::cvode_bdf; }
 const char* name_of(Method m);
 std::optional<Method> method_from_name(const std::string& name);
-int order_of(Method m);           // order of the propagated solution; 0: variable (bulirsch_stoer)
+int order_of(Method m);           // order of the propagated solution; 0: variable (bulirsch_stoer, cvode_*)
 
 struct IntegratorSpec {
   Method method = Method::dopri5;

@@ -33,7 +33,7 @@ int simulate_main(int argc, char** argv) {
   app.add_option("scene", req.scene_path, "scene file (YAML)")->required();
   app.add_option("-o,--output", csv_path, "write the outputs as CSV");
   app.add_option("--plot", plot_path, "write an SVG plot of the outputs");
-  app.add_option("--method", method, "override the scene's integrator: rk4, dopri5, rkf78, bulirsch_stoer, rosenbrock4");
+  app.add_option("--method", method, "override the scene's integrator: rk4, dopri5, rkf78, bulirsch_stoer, rosenbrock4, cvode_adams, cvode_bdf");
   app.add_option("--rtol", rtol, "override the relative tolerance");
   app.add_option("--atol", atol, "override the absolute tolerance");
   app.add_option("--step", step, "fixed step size (0: adaptive)");
@@ -56,7 +56,7 @@ int simulate_main(int argc, char** argv) {
   if (!method.empty()) {
     auto m = method_from_name(method);
     if (!m) {
-      std::cerr << "error: unknown method '" << method << "'\n  hint: methods: rk4, dopri5, rkf78, bulirsch_stoer, rosenbrock4\n";
+      std::cerr << "error: unknown method '" << method << "'\n  hint: methods: rk4, dopri5, rkf78, bulirsch_stoer, rosenbrock4, cvode_adams, cvode_bdf\n";
       return kUsage;
     }
     rs.method = *m;
@@ -106,7 +106,7 @@ int simulate_main(int argc, char** argv) {
   fmt::print("  model     {} {} ({:.2f} s)\n", session->build.cache_hit ? "cached" : "compiled",
              session->build.directory, session->build.seconds);
   fmt::print("  compiler  {}\n", session->build_options.command_line());
-  if (rs.method == Method::rosenbrock4)
+  if (rs.method == Method::rosenbrock4 || is_cvode(rs.method))
     fmt::print("  jacobian  {}\n", m.jacobian_kind);
   fmt::print("  method    {}\n", describe(rs));
   fmt::print("  span      t = {:g} .. {:g}, {} outputs\n", pb.t0(), pb.t_end(), tr.t.size());

@@ -146,7 +146,7 @@ int work_precision_main(int argc, char** argv) {
   app.add_option("scene", req.scene_path, "scene file (YAML)")->required();
   app.add_option("-o,--output", out_dir, "write DIR/work-precision.csv and DIR/work-precision.svg");
   app.add_option("--repeats", repeats, "timing repeats per setting (median; default: the scene's, else 5)");
-  app.add_option("--methods", methods_text, "comma-separated subset: rk4,dopri5,rkf78,bulirsch_stoer,rosenbrock4");
+  app.add_option("--methods", methods_text, "comma-separated subset: rk4,dopri5,rkf78,bulirsch_stoer,rosenbrock4,cvode_adams,cvode_bdf");
   app.add_option("--header", req.header_path, "use this emitted header instead of running the pipeline");
   try {
     app.parse(argc, argv);
@@ -171,7 +171,7 @@ int work_precision_main(int argc, char** argv) {
       const std::string name = methods_text.substr(i, j - i);
       auto m = method_from_name(name);
       if (!m) {
-        std::cerr << "error: unknown method '" << name << "'\n  hint: methods: rk4, dopri5, rkf78, bulirsch_stoer, rosenbrock4\n";
+        std::cerr << "error: unknown method '" << name << "'\n  hint: methods: rk4, dopri5, rkf78, bulirsch_stoer, rosenbrock4, cvode_adams, cvode_bdf\n";
         return kUsage;
       }
       opt.methods.push_back(*m);
@@ -199,7 +199,7 @@ int work_precision_main(int argc, char** argv) {
              pb.times.size(), pb.t0(), pb.t_end());
   fmt::print("  model      {} {} ({:.2f} s; {})\n", session->build.cache_hit ? "cached" : "compiled",
              session->build.directory, session->build.seconds, session->build_options.command_line());
-  fmt::print("  jacobian   {} (rosenbrock4)\n", pb.model->jacobian_kind);
+  fmt::print("  jacobian   {} (rosenbrock4, cvode_adams, cvode_bdf)\n", pb.model->jacobian_kind);
   fmt::print("  reference  {} ({:.3f} s{})\n", ref.kind, ref.wall_s,
              ref.stats.steps ? fmt::format(", {} steps", ref.stats.steps) : "");
   fmt::print("  error = max |x - x_ref| over the grid and all states; wall = median of {} runs\n\n", opt.repeats);

@@ -106,6 +106,14 @@ TEST_CASE("closed form matched to 1e-10 at tight tolerance", "[integrators]") {
     INFO(name_of(m) << ": max error " << e);
     CHECK(e < 1e-10);
   }
+  // CVODE's multistep error test lets more global error through per unit of rtol (measured at
+  // rtol 1e-12: cvode_adams 2.1e-10, cvode_bdf 2.5e-10), so one decade tighter for them
+  // (measured at 1e-13: 8.5e-12 and 4.9e-11)
+  for (Method m : {Method::cvode_adams, Method::cvode_bdf}) {
+    const double e = max_error(fs, adaptive(m, 1e-13, 1e-16));
+    INFO(name_of(m) << ": max error " << e);
+    CHECK(e < 1e-10);
+  }
   CHECK(max_error(fs, fixed(Method::rk4, 0.1 / 64)) < 1e-10);
 
   // The long-double reference run (used for scenes without a closed form) matches the closed
@@ -142,6 +150,38 @@ TEST_CASE("rosenbrock4 with the analytic Jacobian takes far fewer steps on the s
   CHECK(d.steps > 100 * r.steps);
   // and both solve the same problem: final states agree to 1e-4
   for (int i = 0; i < 5; ++i) CHECK(std::abs(ros.row(ros.t.size() - 1)[i] - dop.row(dop.t.size() - 1)[i]) < 1e-4);
+}
+
+TEST_CASE("cvode_bdf with the analytic Jacobian takes far fewer steps on the stiff scene",
+          "[integrators]") {
+  auto model = emitted_model("models/sled_spring.yaml");
+  if (!model->analytic_jacobian) {
+    WARN("the emitted sled_spring jacobian is " << model->jacobian_kind
+                                                  << ": using tests/run/fixtures/sled_spring_hand.hpp");
+    model = fixture_model("sled_spring_hand.hpp");
+  }
+  REQUIRE(model->analytic_jacobian);
+  Problem pb = bound_scene("models/scenes/stiff.yaml", model);
+  Trajectory<double> bdf, dop;
+  const RunStats b = integrate(pb, adaptive(Method::cvode_bdf, 1e-6, 1e-9), bdf);
+  const RunStats d = integrate(pb, adaptive(Method::dopri5, 1e-6, 1e-9), dop);
+  INFO("cvode_bdf: " << b.steps << " steps, " << b.rhs_evals << " rhs, " << b.jacobian_evals
+                     << " jacobians; dopri5: " << d.steps << " steps");
+  CHECK(b.jacobian_evals > 0);  // the Newton iteration used the emitted jacobian
+  // dopri5 is held to ~3e5 steps by stability; BDF's step follows the slow dynamics
+  CHECK(d.steps > 100 * b.steps);
+  for (int i = 0; i < 5; ++i) CHECK(std::abs(bdf.row(bdf.t.size() - 1)[i] - dop.row(dop.t.size() - 1)[i]) < 1e-4);
+}
+
+TEST_CASE("cvode methods report what they cannot do", "[integrators]") {
+  const FreeSledCase fs = free_sled_case(0.1);
+  Trajectory<long double> ld;
+  CHECK_THROWS_WITH(integrate(fs.pb, adaptive(Method::cvode_adams, 1e-8, 1e-11), ld), Catch::Contains("double only"));
+  Trajectory<double> tr;
+  CHECK_THROWS_WITH(integrate(fs.pb, fixed(Method::cvode_bdf, 0.01), tr), Catch::Contains("no fixed-step mode"));
+  RunSettings capped = adaptive(Method::cvode_adams, 1e-12, 1e-15);
+  capped.max_steps = 50;
+  CHECK_THROWS_WITH(integrate(fs.pb, capped, tr), Catch::Contains("step limit (50) reached"));
 }
 
 TEST_CASE("explicit steps beyond the stability limit are reported, not returned", "[integrators]") {
