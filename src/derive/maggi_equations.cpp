@@ -43,6 +43,22 @@ bool small(const ex& e) {
   return false;
 }
 
+// count_ops without the DAG bookkeeping: these expressions are small and rarely share nodes.
+int tree_ops(const ex& e) {
+  if (is_a<symbol>(e) || is_a<numeric>(e) || is_a<constant>(e)) return 0;
+  int n = 0;
+  if (is_a<mul>(e) && is_a<numeric>(e.op(e.nops() - 1))) {
+    bool minus_one = ex_to<numeric>(e.op(e.nops() - 1)) == -1;
+    n = static_cast<int>(e.nops()) - (minus_one ? 2 : 1);
+    for (size_t i = 0; i + 1 < e.nops(); ++i) n += tree_ops(e.op(i));
+    return n;
+  }
+  if (is_a<add>(e) || is_a<mul>(e)) n = static_cast<int>(e.nops()) - 1;
+  else n = 1;
+  for (size_t i = 0; i < e.nops(); ++i) n += tree_ops(e.op(i));
+  return n;
+}
+
 // Local simplification where it is cheap to try and measured to pay: expand and apply
 // sin^2 + cos^2 = 1, kept only when it lowers the operation count.
 ex locally_simplified(const ex& e) {
@@ -51,7 +67,7 @@ ex locally_simplified(const ex& e) {
   if (!e.has(sin(wild(0))) || !e.has(cos(wild(0))) || !is_a<mul>(e) && !is_a<add>(e)) return e;
   ex x = e.expand();
   x = x.subs(pow(cos(wild(0)), 2) == 1 - pow(sin(wild(0)), 2), subs_options::algebraic).expand();
-  return count_ops(x) < count_ops(e) ? x : e;
+  return tree_ops(x) < tree_ops(e) ? x : e;
 }
 
 class StepBuilder {
