@@ -10,6 +10,7 @@
 #include "emitted_models.hpp"
 #include "support/allocation_counter.hpp"
 #include "support/routh_voss.hpp"
+#include "support/random.hpp"
 #include "support/tolerance.hpp"
 
 using maggi::test::emitted_model;
@@ -17,9 +18,9 @@ using maggi::test::EmittedModel;
 
 namespace {
 
-struct Draw {
-  std::mt19937 rng{20261214};
-  double operator()(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
+// One seed per file: the draws of a failing test replay exactly.
+struct Draw : maggi::test::Draw {
+  Draw() : maggi::test::Draw(20261214) {}
 };
 
 // The paper's sled, Eqs. (84)-(86): m v' - m s w^2 = K, m s v w + I w' = M,

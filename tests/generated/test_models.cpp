@@ -10,6 +10,7 @@
 #include <random>
 
 #include "emitted_models.hpp"
+#include "support/random.hpp"
 #include "support/tolerance.hpp"
 
 using maggi::test::emitted_model;
@@ -17,9 +18,9 @@ using maggi::test::EmittedModel;
 
 namespace {
 
-struct Draw {
-  std::mt19937 rng{4711};
-  double operator()(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
+// One seed per file: the draws of a failing test replay exactly.
+struct Draw : maggi::test::Draw {
+  Draw() : maggi::test::Draw(4711) {}
 };
 
 std::vector<double> rhs(const EmittedModel& M, const std::vector<double>& x, const std::vector<double>& p,

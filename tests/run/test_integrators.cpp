@@ -129,16 +129,21 @@ TEST_CASE("closed form matched to 1e-10 at tight tolerance", "[integrators]") {
   CHECK(worst < 1e-13);
 }
 
-TEST_CASE("rosenbrock4 with the analytic Jacobian takes far fewer steps on the stiff scene",
-          "[integrators]") {
-  // The emitted header's symbolic jacobian; should the pipeline fall back to difference
-  // quotients for this model, the hand-written header of the same model stands in.
+// The emitted header's symbolic jacobian of the stiff sled; should the pipeline fall back to
+// difference quotients for this model, the hand-written header of the same model stands in.
+static auto stiff_model_with_analytic_jacobian() {
   auto model = emitted_model("models/sled_spring.yaml");
   if (!model->analytic_jacobian) {
     WARN("the emitted sled_spring jacobian is " << model->jacobian_kind
                                                   << ": using tests/run/fixtures/sled_spring_hand.hpp");
     model = fixture_model("sled_spring_hand.hpp");
   }
+  return model;
+}
+
+TEST_CASE("rosenbrock4 with the analytic Jacobian takes far fewer steps on the stiff scene",
+          "[integrators]") {
+  auto model = stiff_model_with_analytic_jacobian();
   REQUIRE(model->analytic_jacobian);
   Problem pb = bound_scene("models/scenes/stiff.yaml", model);
   Trajectory<double> ros, dop;
@@ -154,12 +159,7 @@ TEST_CASE("rosenbrock4 with the analytic Jacobian takes far fewer steps on the s
 
 TEST_CASE("cvode_bdf with the analytic Jacobian takes far fewer steps on the stiff scene",
           "[integrators]") {
-  auto model = emitted_model("models/sled_spring.yaml");
-  if (!model->analytic_jacobian) {
-    WARN("the emitted sled_spring jacobian is " << model->jacobian_kind
-                                                  << ": using tests/run/fixtures/sled_spring_hand.hpp");
-    model = fixture_model("sled_spring_hand.hpp");
-  }
+  auto model = stiff_model_with_analytic_jacobian();
   REQUIRE(model->analytic_jacobian);
   Problem pb = bound_scene("models/scenes/stiff.yaml", model);
   Trajectory<double> bdf, dop;
