@@ -9,7 +9,10 @@ inputs: [X, Y, M]
 kinetic_energy: "m/2*(x'^2 + y'^2) + I/2*phi'^2 + m*s*phi'*(y'*cos(phi) - x'*sin(phi))"   # Eq. (60)
 constraints:
   - {name: w_1, expression: "-sin(phi)*x' + cos(phi)*y'"}   # omega_1 = omega_n = 0, Eq. (55), (57)
-generalized_forces: {x: X, y: Y, phi: M}
+effects:
+  push:
+    description: the impressed forces X, Y along the inertial axes at C and the torque M about C
+    generalized_forces: {x: X, y: Y, phi: M}
 quasi_velocities:                                           # Eqs. (55), (58), (59)
   v: "cos(phi)*x' + sin(phi)*y'"
   w: "phi'"

@@ -7,6 +7,7 @@ add_library(maggi_core STATIC
   diag/diagnostics.cpp
   parse/parse_model.cpp
   parse/expr_parser.cpp
+  parse/scene_request.cpp
   derive/calculus.cpp
   derive/euler_lagrange.cpp
   derive/assemble.cpp

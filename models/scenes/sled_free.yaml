@@ -4,8 +4,8 @@
 # reference.
 description: force-free Chaplygin sleigh, SciPy baseline scene
 model: ../sled.yaml
+effects: []                 # force-free: the push (X, Y, M) is compiled out of the generated code
 parameters: {m: 1.0, I: 0.4, s: 0.25}
-inputs: {X: 0, Y: 0, M: 0}
 initial: {x: 0, y: 0, phi: 0, v: 0.3, w: 2.0}
 t_end: 20
 output_interval: 0.1

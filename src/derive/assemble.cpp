@@ -121,7 +121,8 @@ std::optional<Assembly> assemble(const ModelSpec& spec, Diagnostics& d) {
     return std::nullopt;
   }
 
-  // Eq. (12): Q_i = sum F . d v_P/d q'_i + sum M . d omega/d q'_i - dV/dq_i, plus those given by coordinate.
+  // Eq. (12): Q_i = sum F . d v_P/d q'_i + sum M . d omega/d q'_i - dV/dq_i - dD/dq'_i, plus those given by
+  // coordinate (the scene's enabled effects are already among all of these).
   for (int i = 0; i < n; ++i) out.Q.push_back(spec.generalized_forces[i].value);
   for (const auto& f : spec.forces) {
     Vec3 vP;
@@ -142,6 +143,8 @@ std::optional<Assembly> assemble(const ModelSpec& spec, Diagnostics& d) {
     for (int i = 0; i < n; ++i) out.Q[i] += dot(m.torque.value, partial(w, spec.coordinates[i].qd));
   }
   for (int i = 0; i < n; ++i) out.Q[i] -= spec.potential_energy.value.diff(spec.coordinates[i].q);
+  // Rayleigh's dissipation function: Q_i -= dD/dq'_i.
+  for (int i = 0; i < n; ++i) out.Q[i] -= spec.dissipation.value.diff(spec.coordinates[i].qd);
 
   // Eq. (4): the rows, in model order: velocity constraints, holonomic ones differentiated, rolling.
   for (const auto& c : spec.constraints)

@@ -93,7 +93,19 @@ bool write_atomically(const std::string& path, const std::string& text, std::str
 
 int run_pipeline(const Options& opt, std::ostream& out, Diagnostics& diags) {
   auto t0 = Clock::now();
-  auto spec = parse_model(opt.model, diags);
+  std::optional<SceneRequest> request;
+  if (!opt.scene.empty()) {
+    request = load_scene_request(opt.scene, diags);
+    if (!request) return kModelError;
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    if (!request->model_file.empty() && !fs::equivalent(request->model_file, opt.model, ec))
+      diags.warning({opt.scene, 1, 1},
+                    fmt::format("the scene is for model {}, the header is generated for {}", request->model_file,
+                                opt.model),
+                    "give the scene's model file, or check that the scene's effect and parameter names fit");
+  }
+  auto spec = parse_model(opt.model, diags, request ? &*request : nullptr);
   double t_parse = seconds_since(t0);
   if (!spec) return kModelError;
   if (opt.stop_after == Stage::parse) {
@@ -120,6 +132,16 @@ int run_pipeline(const Options& opt, std::ostream& out, Diagnostics& diags) {
     out << fmt::format("  n = {} ({}), m = {}, {} ({})\n", plural(sys->n, "coordinate"), names(qn),
                        plural(sys->m, "constraint"), plural(sys->k, "independent speed"), names(sys->speed_names));
     out << "  solve of a: " << sys->strategy << "\n";
+    const Specialization& sp = spec->specialization;
+    if (!sp.scene_file.empty()) {
+      std::vector<std::string> folded;
+      for (const auto& f : sp.folded) folded.push_back(f.name + " = " + f.text);
+      out << fmt::format("  scene {}: effects {}{}{}\n", sp.scene_file, sp.enabled.empty() ? "none" : names(sp.enabled),
+                         sp.disabled.empty() ? "" : " (compiled out: " + names(sp.disabled) + ")",
+                         folded.empty() ? "" : "; fixed " + names(folded));
+    } else if (!sp.enabled.empty()) {
+      out << "  effects: " << names(sp.enabled) << "\n";
+    }
     if (sys->singular.empty()) out << "  singular sets: none\n";
     for (const auto& s : sys->singular) out << "  singular set: " << s.what << " vanishes where " << s.expression << " = 0\n";
     if (!sys->maggi_closed.empty()) {
@@ -137,12 +159,13 @@ int run_pipeline(const Options& opt, std::ostream& out, Diagnostics& diags) {
     return kOk;
   }
   auto t2 = Clock::now();
-  KernelSet ks = optimize(*sys);
+  KernelSet ks = optimize(*sys, spec->specialization.outputs);
   double t_opt = seconds_since(t2);
   if (opt.stop_after == Stage::optimize) {
     summary();
     for (const Kernel* k : {&ks.rhs, &ks.reactions, &ks.kinematics, &ks.kinetic_energy, &ks.constraint_residuals})
-      out << fmt::format("  kernel {}: {} temporaries, {} outputs, {} operations\n", k->name, k->body.size(),
+      if (!k->name.empty())
+        out << fmt::format("  kernel {}: {} temporaries, {} outputs, {} operations\n", k->name, k->body.size(),
                          k->outputs.size(), k->ops);
     return kOk;
   }
@@ -169,7 +192,8 @@ int run_pipeline(const Options& opt, std::ostream& out, Diagnostics& diags) {
   } else {
     summary();
     if (!opt.quiet) {
-      out << fmt::format("  operations after CSE: rhs {}, reactions {}\n", ks.rhs.ops, ks.reactions.ops);
+      out << (ks.outputs.reactions ? fmt::format("  operations after CSE: rhs {}, reactions {}\n", ks.rhs.ops, ks.reactions.ops)
+                                   : fmt::format("  operations after CSE: rhs {} (no reactions emitted)\n", ks.rhs.ops));
       out << fmt::format("  time: parse {:.3f} s, derive {:.3f} s, optimize {:.3f} s, emit {:.3f} s\n", t_parse,
                          t_derive, t_opt, t_emit);
       out << (opt.output.empty() ? std::string("  no header written (give -o FILE.hpp)\n")
@@ -179,10 +203,12 @@ int run_pipeline(const Options& opt, std::ostream& out, Diagnostics& diags) {
   if (!opt.stats.empty()) {
     std::string json = fmt::format(
         "{{\"model\": \"{}\", \"n\": {}, \"m\": {}, \"parse_s\": {:.6f}, \"derive_s\": {:.6f}, \"optimize_s\": {:.6f}, "
-        "\"emit_s\": {:.6f}, \"total_s\": {:.6f}, \"ops_after_cse\": {}, \"ops_reactions\": {}, \"peak_rss_bytes\": {}, "
-        "\"strategy\": \"{}\"}}\n",
+        "\"emit_s\": {:.6f}, \"total_s\": {:.6f}, \"ops_after_cse\": {}, \"ops_reactions\": {}, \"ops_all_kernels\": {}, "
+        "\"peak_rss_bytes\": {}, \"strategy\": \"{}\", \"scene\": \"{}\"}}\n",
         sys->name, sys->n, sys->m, t_parse, t_derive, t_opt, t_emit, total, ks.rhs.ops, ks.reactions.ops,
-        peak_rss_bytes(), sys->strategy);
+        ks.rhs.ops + ks.reactions.ops + ks.kinematics.ops + ks.kinetic_energy.ops + ks.constraint_residuals.ops +
+            ks.jacobian.ops,
+        peak_rss_bytes(), sys->strategy, opt.scene);
     std::string err;
     if (!write_atomically(opt.stats, json, err)) {
       diags.error({opt.stats, 0, 0}, err);
@@ -203,14 +229,22 @@ void ensure_reproducible_term_order(int argc, char** argv) {
   // exec failed: carry on with the order as it comes
 }
 
-std::optional<std::string> emit_header_for(const std::string& model_path, Diagnostics& diags) {
-  auto spec = parse_model(model_path, diags);
+std::optional<Specialization> specialization_for(const std::string& model_path, const SceneRequest& request,
+                                                 Diagnostics& diags) {
+  auto spec = parse_model(model_path, diags, &request);
+  if (!spec) return std::nullopt;
+  return spec->specialization;
+}
+
+std::optional<std::string> emit_header_for(const std::string& model_path, Diagnostics& diags,
+                                           const SceneRequest* request) {
+  auto spec = parse_model(model_path, diags, request);
   if (!spec) return std::nullopt;
   std::optional<MaggiSystem> sys;
   try {
     sys = derive(*spec, diags);
     if (!sys) return std::nullopt;
-    return emit_header(*spec, *sys, optimize(*sys));
+    return emit_header(*spec, *sys, optimize(*sys, spec->specialization.outputs));
   } catch (const std::exception& e) {
     diags.error({model_path, 0, 0}, std::string("derivation failed: ") + e.what());
     return std::nullopt;

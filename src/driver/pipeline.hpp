@@ -6,6 +6,7 @@
 #include <string>
 
 #include "diag/diagnostics.hpp"
+#include "parse/scene_request.hpp"
 
 namespace maggi {
 
@@ -20,14 +21,23 @@ struct Options {
   std::string stats;             // --stats FILE.json
   bool quiet = false;            // no summary
   int split_at = 1500;           // kernels with more temporaries are emitted as part functions
+  std::string scene;             // --scene SCENE.yaml: specialize to its effects, fixed parameters, outputs
 };
 
 enum ExitCode { kOk = 0, kModelError = 1, kUsageError = 2, kIoError = 3 };
 
 int run_pipeline(const Options& opt, std::ostream& out, Diagnostics& diags);
 
-// Model file -> header text, for the runtime (simulate) and tests; nullopt on error.
-std::optional<std::string> emit_header_for(const std::string& model_path, Diagnostics& diags);
+// Model file -> header text, for the runtime (simulate) and tests; nullopt on error. With a scene
+// request the header is specialized to it (see parse_model).
+std::optional<std::string> emit_header_for(const std::string& model_path, Diagnostics& diags,
+                                           const SceneRequest* request = nullptr);
+
+// What a scene request does to a model (parse stage only, milliseconds): its errors and warnings
+// in `diags`, nullopt on error. The runtime calls it on every run, also when the header comes
+// from a cache, so a scene's diagnostics never depend on the cache.
+std::optional<Specialization> specialization_for(const std::string& model_path, const SceneRequest& request,
+                                                 Diagnostics& diags);
 
 // Write `text` to `path` through a temporary in the same folder and a rename, so a failure
 // leaves no file created or truncated.

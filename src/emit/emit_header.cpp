@@ -172,7 +172,7 @@ class HeaderWriter {
       s += function(ks.rhs, "rhs", "// xdot = [q', wdot]: the kinematics (20) and Maggi's equations (35b).\n",
                     "Scalar* xdot_", tail);
     }
-    {
+    if (ks.outputs.reactions) {
       begin(ks.reactions);
       std::string tail;
       size_t idx = 0;
@@ -197,10 +197,12 @@ class HeaderWriter {
       for (int i = 0; i < n; ++i) tail += fmt::format("  qdot_[{}] = {};\n", i, cpp_.print(ks.kinematics.outputs[i]));
       s += function(ks.kinematics, "kinematics", "// q' = A w + A_{n+1} (Eq. 20).\n", "Scalar* qdot_", tail);
     }
-    begin(ks.kinetic_energy);
-    s += function(ks.kinetic_energy, "kinetic_energy", "// T at the state.\n", "",
-                  fmt::format("  return {};\n", cpp_.print(ks.kinetic_energy.outputs[0])), "Scalar");
-    {
+    if (ks.outputs.energy) {
+      begin(ks.kinetic_energy);
+      s += function(ks.kinetic_energy, "kinetic_energy", "// T at the state.\n", "",
+                    fmt::format("  return {};\n", cpp_.print(ks.kinetic_energy.outputs[0])), "Scalar");
+    }
+    if (ks.outputs.residuals) {
       begin(ks.constraint_residuals);
       std::string tail;
       for (int j = 0; j < m; ++j)
@@ -213,8 +215,9 @@ class HeaderWriter {
     s += "// double overloads (the common case; no template argument needed)\n";
     s += "inline void rhs(double t, const double* x, const Parameters& p, const Inputs& u, double* xdot) {\n"
          "  rhs<double>(t, x, p, u, xdot);\n}\n";
-    s += "inline void reactions(double t, const double* x, const Parameters& p, const Inputs& u, double* lambda) {\n"
-         "  reactions<double>(t, x, p, u, lambda);\n}\n";
+    if (ks.outputs.reactions)
+      s += "inline void reactions(double t, const double* x, const Parameters& p, const Inputs& u, double* lambda) {\n"
+           "  reactions<double>(t, x, p, u, lambda);\n}\n";
     return s;
   }
 
@@ -331,6 +334,40 @@ class HeaderWriter {
   mutable std::unordered_map<ex, std::string, std::hash<ex>, ex_is_equal> split_names_;
 };
 
+std::string names_or(const std::vector<std::string>& v, const char* none) {
+  return v.empty() ? std::string(none) : join(v, ", ");
+}
+
+// The top comment's account of what the code was specialized for (effects, outputs, folded
+// parameters, the scene), so a header says what it leaves out.
+std::string specialization_lines(const ModelSpec& spec) {
+  const Specialization& sp = spec.specialization;
+  std::string s;
+  if (sp.scene_file.empty()) {
+    s += "// Specialization: none (the full model: every effect, every output).\n";
+    if (!sp.enabled.empty()) s += fmt::format("// Effects: {}\n", join(sp.enabled, ", "));
+    return s;
+  }
+  s += fmt::format("// Specialized for scene {} (regenerate with `maggi-gen {} --scene {} -o FILE`):\n", sp.scene_file,
+                   spec.file, sp.scene_file);
+  s += fmt::format("//   effects enabled: {}\n", names_or(sp.enabled, "none"));
+  s += fmt::format("//   effects disabled (compiled out): {}\n", names_or(sp.disabled, "none"));
+  std::vector<std::string> out{"state"}, left;
+  (sp.outputs.reactions ? out : left).push_back("reactions");
+  (sp.outputs.energy ? out : left).push_back("energy");
+  (sp.outputs.residuals ? out : left).push_back("residuals");
+  s += fmt::format("//   outputs: {}{}\n", join(out, ", "),
+                   left.empty() ? std::string() : " (not emitted: " + join(left, ", ") + ")");
+  std::vector<std::string> folded;
+  for (const auto& f : sp.folded) folded.push_back(f.name + " = " + f.text);
+  s += fmt::format("//   folded parameters: {}\n", names_or(folded, "none"));
+  std::vector<std::string> dropped = sp.dropped_parameters;
+  dropped.insert(dropped.end(), sp.dropped_inputs.begin(), sp.dropped_inputs.end());
+  if (!dropped.empty())
+    s += fmt::format("//   left out with the disabled effects: {}\n", join(dropped, ", "));
+  return s;
+}
+
 std::string comment_lines(const std::string& text) {
   if (text.empty()) return "";
   std::istringstream in(text);
@@ -342,6 +379,7 @@ std::string comment_lines(const std::string& text) {
 }  // namespace
 
 std::string emit_header(const ModelSpec& spec, const MaggiSystem& sys, const KernelSet& ks, int split_at) {
+  const auto ops_or = [](bool built, const Kernel& k) { return built ? std::to_string(k.ops) : std::string("(not emitted)"); };
   HeaderWriter w(spec, sys, static_cast<size_t>(std::max(split_at, 1)));
   std::vector<std::string> singular;
   for (const auto& s : sys.singular) {
@@ -361,9 +399,11 @@ std::string emit_header(const ModelSpec& spec, const MaggiSystem& sys, const Ker
       {"K", std::to_string(sys.k)},
       {"STATE", join(w.state_names(), ", ")},
       {"OPS", fmt::format("rhs {}, reactions {}, kinematics {}, kinetic_energy {}, constraint_residuals {}, jacobian {}",
-                          ks.rhs.ops, ks.reactions.ops, ks.kinematics.ops, ks.kinetic_energy.ops,
-                          ks.constraint_residuals.ops,
+                          ks.rhs.ops, ops_or(ks.outputs.reactions, ks.reactions), ks.kinematics.ops,
+                          ops_or(ks.outputs.energy, ks.kinetic_energy),
+                          ops_or(ks.outputs.residuals, ks.constraint_residuals),
                           sys.jacobian_symbolic ? std::to_string(ks.jacobian.ops) : std::string("(central differences)"))},
+      {"SPECIALIZATION", specialization_lines(spec)},
       {"NAMESPACE", spec.name},
       {"DECLARATIONS", w.declarations()},
       {"FUNCTIONS", w.functions(ks)},

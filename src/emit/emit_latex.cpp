@@ -79,6 +79,28 @@ std::string broken(const Tex& tex, const ex& e) {
   return s;
 }
 
+// Which named effects Q is made of, and what a scene left out (names in \texttt, `_` escaped).
+std::string effects_paragraph(const Specialization& sp) {
+  if (sp.enabled.empty() && sp.disabled.empty() && sp.folded.empty()) return "";
+  auto tt = [](const std::vector<std::string>& v) {
+    std::string out;
+    for (const auto& n : v) {
+      std::string e;
+      for (char c : n) e += c == '_' ? std::string("\\_") : std::string(1, c);
+      out += (out.empty() ? "" : ", ") + std::string("\\texttt{") + e + "}";
+    }
+    return out.empty() ? std::string("none") : out;
+  };
+  std::string s = "% effects and scene specialization\n\\noindent $Q$ holds the effects " + tt(sp.enabled);
+  if (!sp.disabled.empty()) s += "; compiled out by the scene: " + tt(sp.disabled);
+  if (!sp.folded.empty()) {
+    std::vector<std::string> f;
+    for (const auto& x : sp.folded) f.push_back(x.name + " = " + x.text);
+    s += "; parameters fixed by the scene: " + tt(f);
+  }
+  return s + ".\n\n";
+}
+
 }  // namespace
 
 std::string emit_latex(const ModelSpec& spec, const MaggiSystem& sys, bool document) {
@@ -94,6 +116,7 @@ std::string emit_latex(const ModelSpec& spec, const MaggiSystem& sys, bool docum
     for (int i = 0; i < sys.n; ++i) l.push_back(fmt::format("Q_{{{}}} &= {}", tex.name(sys.q[i]), tex(sys.Q[i])));
     return l;
   }());
+  s += effects_paragraph(spec.specialization);
   // One display per E_i: a single align* must fit TeX's largest dimension (about 5.7 m).
   s += "% Eq. (11)\n\\paragraph{Euler--Lagrange terms, Eq. (11)}\n";
   for (int i = 0; i < sys.n; ++i) {

@@ -12,8 +12,9 @@ void append_mass_and_force(const MaggiSystem& s, std::vector<ex>& out) {
 }
 }  // namespace
 
-KernelSet optimize(const MaggiSystem& s) {
+KernelSet optimize(const MaggiSystem& s, const OutputSelection& outputs) {
   KernelSet ks;
+  ks.outputs = outputs;
   std::vector<ex> qd;
   for (int i = 0; i < s.n; ++i) qd.push_back(ex(s.qd[i]).subs(s.qd_alias));
 
@@ -21,18 +22,22 @@ KernelSet optimize(const MaggiSystem& s) {
   append_mass_and_force(s, rhs);
   ks.rhs = build_kernel("rhs", rhs, s.steps, true);
 
-  std::vector<ex> reac;
-  if (s.m > 0) append_mass_and_force(s, reac);  // without constraints there is nothing to solve for
-  for (int j = 0; j < s.m; ++j) reac.push_back(s.lambda0[j]);
-  for (int j = 0; j < s.m; ++j)
-    for (int b = 0; b < s.k; ++b) reac.push_back(s.lambda_w(j, b));
-  ks.reactions = build_kernel("reactions", reac, s.steps, true);
+  if (outputs.reactions) {
+    std::vector<ex> reac;
+    if (s.m > 0) append_mass_and_force(s, reac);  // without constraints there is nothing to solve for
+    for (int j = 0; j < s.m; ++j) reac.push_back(s.lambda0[j]);
+    for (int j = 0; j < s.m; ++j)
+      for (int b = 0; b < s.k; ++b) reac.push_back(s.lambda_w(j, b));
+    ks.reactions = build_kernel("reactions", reac, s.steps, true);
+  }
 
   ks.kinematics = build_kernel("kinematics", qd, s.steps);
-  ks.kinetic_energy = build_kernel("kinetic_energy", {s.T.subs(s.qd_alias)}, s.steps);
-  std::vector<ex> res;
-  for (const auto& r : s.residual) res.push_back(r.subs(s.qd_alias));
-  ks.constraint_residuals = build_kernel("constraint_residuals", res, s.steps);
+  if (outputs.energy) ks.kinetic_energy = build_kernel("kinetic_energy", {s.T.subs(s.qd_alias)}, s.steps);
+  if (outputs.residuals) {
+    std::vector<ex> res;
+    for (const auto& r : s.residual) res.push_back(r.subs(s.qd_alias));
+    ks.constraint_residuals = build_kernel("constraint_residuals", res, s.steps);
+  }
   if (s.jacobian_symbolic) {
     const int ns = s.n + s.k;
     std::vector<ex> jac;

@@ -13,8 +13,11 @@ namespace maggi {
 //               triangle and df/dx_j (k); empty when the system has no symbolic Jacobian
 struct KernelSet {
   Kernel rhs, reactions, kinematics, kinetic_energy, constraint_residuals, jacobian;
+  OutputSelection outputs;  // which of reactions, kinetic_energy, constraint_residuals were built
 };
 
-KernelSet optimize(const MaggiSystem& sys);
+// Only the kernels `outputs` asks for (a scene's outputs:) besides rhs, kinematics and jacobian;
+// the others stay empty and are not emitted.
+KernelSet optimize(const MaggiSystem& sys, const OutputSelection& outputs = {});
 
 }  // namespace maggi

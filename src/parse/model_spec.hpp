@@ -122,6 +122,38 @@ struct RollingConstraint {
   std::vector<std::string> names;     // one per direction (may be empty)
 };
 
+// A named group of impressed forces and potentials (`effects:` in the model file), each a
+// contribution to Q_i (Eq. 12). A scene enables some of them; the parser drops the others before
+// anything is derived and adds the enabled ones to the model's always-on contributions.
+struct Effect {
+  std::string name;
+  SourceLoc loc;
+  std::string description;
+  std::vector<ExprField> generalized_forces;  // one per coordinate (0 where none)
+  std::vector<PointForce> forces;
+  std::vector<BodyTorque> torques;
+  ExprField potential_energy;  // V(q,t): Q_i -= dV/dq_i
+  ExprField dissipation;       // Rayleigh D(q,q',t): Q_i -= dD/dq'_i
+};
+
+// What the emitted code computes besides rhs, kinematics and jacobian (a scene's `outputs:`).
+struct OutputSelection {
+  bool state = true, reactions = true, energy = true, residuals = true;
+};
+
+// What a model was specialized to (a scene's `effects:`, `fixed:` and `outputs:`), for the
+// emitted header's top comment and for the runtime.
+struct Specialization {
+  std::string scene_file;                     // empty: no scene, the full model
+  std::vector<std::string> enabled, disabled;  // effect names in model order
+  struct Folded {
+    std::string name, text;  // parameter and its value as the scene wrote it
+  };
+  std::vector<Folded> folded;
+  std::vector<std::string> dropped_parameters, dropped_inputs;  // used only by disabled effects
+  OutputSelection outputs;
+};
+
 struct ModelSpec {
   std::string file;
   std::string name;
@@ -134,6 +166,7 @@ struct ModelSpec {
   ExprField kinetic_energy;                   // explicit T (0, empty text, when not given); added to the bodies'
   std::vector<Body> bodies;
   ExprField potential_energy;                 // V(q,t): Q_i -= dV/dq_i (0 when not given)
+  ExprField dissipation;                      // Rayleigh D(q,q',t): Q_i -= dD/dq'_i (0 when not given)
   std::vector<PointForce> forces;
   std::vector<BodyTorque> torques;
   std::vector<Constraint> constraints;        // velocity form as written
@@ -145,6 +178,11 @@ struct ModelSpec {
   std::vector<int> dependent;                   // Completion::dependent: coordinate indices
   std::vector<SourceLoc> dependent_locs;
   SourceLoc completion_loc;
+  // The enabled effects as written, in model order. The parser has already added them to
+  // generalized_forces, forces, torques, potential_energy and dissipation above, so later stages
+  // need not look at them; disabled ones are gone (their names are in `specialization`).
+  std::vector<Effect> effects;
+  Specialization specialization;
 
   int n() const { return static_cast<int>(coordinates.size()); }
   // All constraint rows: velocity, holonomic (differentiated) and one per rolling direction.

@@ -6,10 +6,19 @@
 
 #include "diag/diagnostics.hpp"
 #include "parse/model_spec.hpp"
+#include "parse/scene_request.hpp"
 
 namespace maggi {
 
-std::optional<ModelSpec> parse_model(const std::string& path, Diagnostics& diags);
-std::optional<ModelSpec> parse_model_text(const std::string& text, const std::string& path, Diagnostics& diags);
+// With a scene request the model is specialized while it is read: fixed parameters become
+// constants in every expression (and leave the parameter list), disabled effects are dropped,
+// enabled ones are added to the always-on contributions, and parameters or inputs that only
+// disabled effects used are dropped too (ModelSpec::specialization says what was done). Names
+// the model does not have are errors at the scene's line; outputs that miss a disabled effect
+// are warnings. Without a request: every effect enabled, every output.
+std::optional<ModelSpec> parse_model(const std::string& path, Diagnostics& diags,
+                                     const SceneRequest* request = nullptr);
+std::optional<ModelSpec> parse_model_text(const std::string& text, const std::string& path, Diagnostics& diags,
+                                          const SceneRequest* request = nullptr);
 
 }  // namespace maggi

@@ -1,6 +1,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <fmt/format.h>
+#include <algorithm>
 #include <fstream>
 #include <regex>
 #include <set>
@@ -18,10 +19,15 @@ using detail::SymbolEntry;
 const std::set<std::string> kTopKeys = {"name",   "description",        "coordinates",      "parameters",
                                         "inputs", "kinetic_energy",     "constraints",      "generalized_forces",
                                         "quasi_velocities", "dependent", "bodies", "potential_energy",
-                                        "forces", "torques", "holonomic_constraints", "rolling"};
+                                        "forces", "torques", "holonomic_constraints", "rolling", "dissipation",
+                                        "effects"};
 const char* kTopKeysHint =
-    "allowed keys: name, coordinates, parameters, inputs, kinetic_energy, bodies, potential_energy, forces, "
-    "torques, constraints, holonomic_constraints, rolling, generalized_forces, quasi_velocities, dependent";
+    "allowed keys: name, coordinates, parameters, inputs, kinetic_energy, bodies, potential_energy, dissipation, "
+    "forces, torques, effects, constraints, holonomic_constraints, rolling, generalized_forces, quasi_velocities, "
+    "dependent";
+const char* kEffectHint =
+    "an effect has any of description, generalized_forces ({coordinate: Q}), forces, torques (as at the top "
+    "level), potential_energy V(q,t) and dissipation D(q,q',t)";
 
 // C++ keywords and the names emitted code or the expression language keeps for itself.
 const std::set<std::string> kReserved = {
@@ -39,7 +45,8 @@ const std::set<std::string> kReserved = {
 
 class ModelParser {
  public:
-  ModelParser(std::string path, const std::string& text, Diagnostics& d) : path_(std::move(path)), text_(text), d_(d) {}
+  ModelParser(std::string path, const std::string& text, Diagnostics& d, const SceneRequest* request)
+      : path_(std::move(path)), text_(text), d_(d), request_(request) {}
 
   std::optional<ModelSpec> run() {
     YAML::Node root;
@@ -119,12 +126,19 @@ class ModelParser {
           par.name = it->first.Scalar();
           par.loc = loc(it->first);
           if (!declare(par.name, par.loc, "parameter")) continue;
+          declared_parameters_.push_back(par.name);
           try {
             par.default_value = it->second.as<double>();
             par.default_text = it->second.Scalar();
           } catch (const YAML::Exception&) {
             d_.error(loc(it->second), fmt::format("the default value of parameter '{}' is not a number", par.name),
                      "write `name: value`, e.g. `m: 1.5`");
+            continue;
+          }
+          if (const SceneRequest::Fixed* f = fixed(par.name)) {
+            // folded: the scene's number stands for the parameter in every expression
+            ctx_.symbols[par.name] = {SymbolEntry::Kind::constant, fixed_value(*f), {}};
+            s.specialization.folded.push_back({par.name, f->text});
             continue;
           }
           par.sym = GiNaC::symbol(par.name);
@@ -168,8 +182,10 @@ class ModelParser {
     s.potential_energy = ExprField{0, "", {}};
     if (keys.count("potential_energy"))
       s.potential_energy = expression(keys["potential_energy"], "potential_energy", kNoVelocity);
-    if (keys.count("forces")) forces(keys["forces"], s);
-    if (keys.count("torques")) torques(keys["torques"], s);
+    s.dissipation = ExprField{0, "", {}};
+    if (keys.count("dissipation")) s.dissipation = expression(keys["dissipation"], "dissipation");
+    if (keys.count("forces")) forces(keys["forces"], s, s.forces);
+    if (keys.count("torques")) torques(keys["torques"], s, s.torques);
     if (keys.count("holonomic_constraints")) holonomic(keys["holonomic_constraints"], s);
     if (keys.count("rolling")) rolling(keys["rolling"], s);
     if (keys.count("constraints")) {
@@ -204,28 +220,8 @@ class ModelParser {
       }
     }
     s.generalized_forces.assign(s.coordinates.size(), ExprField{0, "0", {}});
-    if (keys.count("generalized_forces")) {
-      const auto& gf = keys["generalized_forces"];
-      if (gf.IsMap()) {
-        std::set<std::string> seen;
-        for (auto it = gf.begin(); it != gf.end(); ++it) {
-          std::string qn = it->first.Scalar();
-          int idx = coordinate_index(s, qn);
-          if (idx < 0) {
-            d_.error(loc(it->first), fmt::format("'{}' is not a coordinate", qn),
-                     "generalized_forces are given by coordinate name: `{x: X, phi: M}`");
-            continue;
-          }
-          if (!seen.insert(qn).second) {
-            d_.error(loc(it->first), fmt::format("duplicate generalized force for '{}'", qn));
-            continue;
-          }
-          s.generalized_forces[idx] = expression(it->second, "generalized force");
-        }
-      } else {
-        d_.error(loc(gf), "generalized_forces must be a mapping coordinate: expression", "e.g. `{x: X, phi: M}`");
-      }
-    }
+    if (keys.count("generalized_forces")) generalized_forces(keys["generalized_forces"], s, s.generalized_forces);
+    if (keys.count("effects")) effects(keys["effects"], s);
     if (have_qv) {
       const auto& qv = keys["quasi_velocities"];
       s.completion = Completion::quasi_velocities;
@@ -269,6 +265,8 @@ class ModelParser {
       d_.error({path_, 1, 1}, "the model has constraints but neither quasi_velocities nor dependent",
                "add `quasi_velocities:` with n - m completing rows (Eq. 19) or `dependent: [...]` (Eq. 36)");
     }
+    if (d_.has_errors()) return std::nullopt;
+    specialize(s);
     if (d_.has_errors()) return std::nullopt;
     return s;
   }
@@ -358,6 +356,11 @@ class ModelParser {
       f.value = 0;
     } else {
       f.value = std::get<GiNaC::ex>(r);
+      // which effect (or the always-on model, -1) uses which parameters and inputs
+      for (const auto& [name, entry] : ctx_.symbols)
+        if ((entry.kind == SymbolEntry::Kind::parameter || entry.kind == SymbolEntry::Kind::input) &&
+            f.value.has(entry.value))
+          used_by_[current_effect_].insert(name);
     }
     return f;
   }
@@ -539,7 +542,7 @@ class ModelParser {
     }
   }
 
-  void forces(const YAML::Node& list, ModelSpec& s) {
+  void forces(const YAML::Node& list, const ModelSpec& s, std::vector<PointForce>& out) {
     if (!sequence(list, "forces")) return;
     const char* hint = "a force has `force: [Fx, Fy, Fz]` and where it acts: `body` (at its mass centre, or at `offset` "
                        "in body axes, or at `point` in space axes), or `point` alone; `frame: body` for body-axis "
@@ -576,11 +579,11 @@ class ModelParser {
                  "body axes need a planar or rigid body (a particle or a bare point has none)", hint);
         continue;
       }
-      s.forces.push_back(f);
+      out.push_back(f);
     }
   }
 
-  void torques(const YAML::Node& list, ModelSpec& s) {
+  void torques(const YAML::Node& list, const ModelSpec& s, std::vector<BodyTorque>& out) {
     if (!sequence(list, "torques")) return;
     const char* hint = "a torque has `body` and `torque: [Mx, My, Mz]` (`frame: body` for body axes); on a planar body "
                        "`torque: M` is about the plane normal z";
@@ -613,7 +616,7 @@ class ModelParser {
         m.torque = vector(k["torque"], "torque", nullptr);
       }
       if (k.count("frame")) m.body_frame = frame(k["frame"]);
-      s.torques.push_back(m);
+      out.push_back(m);
     }
   }
 
@@ -692,9 +695,189 @@ class ModelParser {
     }
   }
 
+  void generalized_forces(const YAML::Node& gf, const ModelSpec& s, std::vector<ExprField>& out) {
+    if (!gf.IsMap()) {
+      d_.error(loc(gf), "generalized_forces must be a mapping coordinate: expression", "e.g. `{x: X, phi: M}`");
+      return;
+    }
+    std::set<std::string> seen;
+    for (auto it = gf.begin(); it != gf.end(); ++it) {
+      std::string qn = it->first.Scalar();
+      int idx = coordinate_index(s, qn);
+      if (idx < 0) {
+        d_.error(loc(it->first), fmt::format("'{}' is not a coordinate", qn),
+                 "generalized_forces are given by coordinate name: `{x: X, phi: M}`");
+        continue;
+      }
+      if (!seen.insert(qn).second) {
+        d_.error(loc(it->first), fmt::format("duplicate generalized force for '{}'", qn));
+        continue;
+      }
+      out[idx] = expression(it->second, "generalized force");
+    }
+  }
+
+  // `effects: {name: {generalized_forces, forces, torques, potential_energy, dissipation}}`; every
+  // effect is read and checked whatever the scene enables, so a model's errors do not hide
+  // behind a scene.
+  void effects(const YAML::Node& map, ModelSpec& s) {
+    if (!map.IsMap()) {
+      d_.error(loc(map), "effects must be a mapping of name: contributions",
+               "e.g. `effects: {drag: {forces: [...]}, spring: {potential_energy: \"k/2*phi^2\"}}`");
+      return;
+    }
+    for (auto it = map.begin(); it != map.end(); ++it) {
+      Effect e;
+      e.name = it->first.Scalar();
+      e.loc = loc(it->first);
+      bool twice = false;
+      for (const auto& o : s.effects) twice = twice || o.name == e.name;
+      if (twice) {
+        d_.error(e.loc, fmt::format("duplicate effect '{}'", e.name), "give each effect once");
+        continue;
+      }
+      if (!check_identifier(e.name, e.loc, "effect")) continue;
+      std::map<std::string, YAML::Node> k;
+      if (!item_keys(it->second,
+                     {"description", "generalized_forces", "forces", "torques", "potential_energy", "dissipation"},
+                     "an effect", kEffectHint, k))
+        continue;
+      current_effect_ = static_cast<int>(s.effects.size());
+      e.generalized_forces.assign(s.coordinates.size(), ExprField{0, "0", {}});
+      e.potential_energy = e.dissipation = ExprField{0, "", {}};
+      if (k.count("description") && k["description"].IsScalar()) e.description = k["description"].Scalar();
+      if (k.count("generalized_forces")) generalized_forces(k["generalized_forces"], s, e.generalized_forces);
+      if (k.count("forces")) forces(k["forces"], s, e.forces);
+      if (k.count("torques")) torques(k["torques"], s, e.torques);
+      if (k.count("potential_energy"))
+        e.potential_energy = expression(k["potential_energy"], "potential_energy", kNoVelocity);
+      if (k.count("dissipation")) e.dissipation = expression(k["dissipation"], "dissipation");
+      current_effect_ = -1;
+      s.effects.push_back(e);
+    }
+  }
+
+  const SceneRequest::Fixed* fixed(const std::string& parameter) const {
+    if (!request_) return nullptr;
+    for (const auto& f : request_->fixed)
+      if (f.name == parameter) return &f;
+    return nullptr;
+  }
+
+  // The scene's number as an exact rational (the expression language's decimals).
+  GiNaC::ex fixed_value(const SceneRequest::Fixed& f) {
+    ExprContext numbers;
+    numbers.symbols["pi"] = {SymbolEntry::Kind::constant, GiNaC::Pi, {}};
+    auto r = detail::parse_expression(f.text, numbers);
+    if (auto* e = std::get_if<GiNaC::ex>(&r)) return *e;
+    d_.error(f.at, fmt::format("the fixed value of '{}' is not a number", f.name), "write e.g. `0` or `0.25`");
+    return 0;
+  }
+
+  static void add_to(ExprField& sum, const ExprField& term) {
+    if (term.value.is_zero()) return;
+    if (sum.value.is_zero()) {
+      sum = term;
+      return;
+    }
+    sum.value += term.value;
+    sum.text = sum.text + " + (" + term.text + ")";
+  }
+
+  // Applies the scene request (or enables everything): see parse.hpp.
+  void specialize(ModelSpec& s) {
+    Specialization& sp = s.specialization;
+    if (request_) {
+      sp.scene_file = request_->scene_file;
+      sp.outputs = request_->outputs;
+      check_scene_names(s);
+      if (d_.has_errors()) return;
+    }
+    std::vector<Effect> enabled;
+    std::set<std::string> needed = used_by_[-1], only_disabled;
+    for (size_t i = 0; i < s.effects.size(); ++i) {
+      const Effect& e = s.effects[i];
+      bool on = !request_ || request_->all_effects;
+      if (request_)
+        for (const auto& n : request_->effects) on = on || n.name == e.name;
+      const auto& used = used_by_[static_cast<int>(i)];
+      if (!on) {
+        sp.disabled.push_back(e.name);
+        only_disabled.insert(used.begin(), used.end());
+        continue;
+      }
+      sp.enabled.push_back(e.name);
+      needed.insert(used.begin(), used.end());
+      for (int q = 0; q < s.n(); ++q) add_to(s.generalized_forces[q], e.generalized_forces[q]);
+      s.forces.insert(s.forces.end(), e.forces.begin(), e.forces.end());
+      s.torques.insert(s.torques.end(), e.torques.begin(), e.torques.end());
+      add_to(s.potential_energy, e.potential_energy);
+      add_to(s.dissipation, e.dissipation);
+      enabled.push_back(e);
+    }
+    if (request_ && request_->outputs.energy) {
+      for (const auto& e : s.effects)
+        if (!e.potential_energy.value.is_zero() &&
+            std::find(sp.disabled.begin(), sp.disabled.end(), e.name) != sp.disabled.end())
+          d_.warning(request_->effects_at,
+                     fmt::format("the scene asks for energy but disables '{}': its potential energy is left out",
+                                 e.name),
+                     fmt::format("enable '{}' under effects:, or drop energy from outputs:", e.name));
+    }
+    s.effects = std::move(enabled);
+    // Parameters and inputs of disabled effects alone would be members nothing reads: drop them.
+    auto drop = [&](auto& list, std::vector<std::string>& dropped) {
+      for (auto it = list.begin(); it != list.end();) {
+        if (only_disabled.count(it->name) && !needed.count(it->name)) {
+          dropped.push_back(it->name);
+          it = list.erase(it);
+        } else {
+          ++it;
+        }
+      }
+    };
+    drop(s.parameters, sp.dropped_parameters);
+    drop(s.inputs, sp.dropped_inputs);
+  }
+
+  // Every name the scene gives must exist in the model: a typo must not silently run the full model.
+  void check_scene_names(const ModelSpec& s) {
+    std::string effect_names;
+    for (const auto& e : s.effects) effect_names += (effect_names.empty() ? "" : ", ") + e.name;
+    for (const auto& n : request_->effects) {
+      bool found = false;
+      for (const auto& e : s.effects) found = found || e.name == n.name;
+      if (!found)
+        d_.error(n.at, fmt::format("unknown effect '{}' for model {}", n.name, s.name),
+                 effect_names.empty() ? std::string("the model names no effects: drop effects: from the scene")
+                                      : "the model's effects are " + effect_names);
+    }
+    std::string parameter_names;
+    for (const auto& p : declared_parameters_) parameter_names += (parameter_names.empty() ? "" : ", ") + p;
+    for (const auto& f : request_->fixed) {
+      bool found = false;
+      for (const auto& p : s.specialization.folded) found = found || p.name == f.name;
+      if (found) continue;
+      auto it = ctx_.symbols.find(f.name);
+      const bool other = it != ctx_.symbols.end();
+      d_.error(f.at,
+               other ? fmt::format("'{}' is not a parameter of model {}: only parameters can be fixed", f.name, s.name)
+                     : fmt::format("unknown parameter '{}' for model {}", f.name, s.name),
+               parameter_names.empty() ? std::string("the model has no parameters")
+                                       : "the model's parameters are " + parameter_names);
+    }
+    if (s.m() == 0 && (request_->outputs.reactions || request_->outputs.residuals))
+      d_.error(request_->outputs_at, fmt::format("model {} has no constraints: it has no reactions or residuals", s.name),
+               "drop reactions and residuals from outputs:");
+  }
+
   std::string path_;
   const std::string& text_;
   Diagnostics& d_;
+  const SceneRequest* request_;
+  std::vector<std::string> declared_parameters_;     // in model order, folded ones included
+  int current_effect_ = -1;                          // the effect being read; -1: the always-on model
+  std::map<int, std::set<std::string>> used_by_;     // parameters and inputs each effect uses
   ExprContext ctx_;
   std::map<std::string, SourceLoc> declared_;
   std::map<std::string, SourceLoc> key_locs_;
@@ -703,11 +886,12 @@ class ModelParser {
 
 }  // namespace
 
-std::optional<ModelSpec> parse_model_text(const std::string& text, const std::string& path, Diagnostics& diags) {
-  return ModelParser(path, text, diags).run();
+std::optional<ModelSpec> parse_model_text(const std::string& text, const std::string& path, Diagnostics& diags,
+                                          const SceneRequest* request) {
+  return ModelParser(path, text, diags, request).run();
 }
 
-std::optional<ModelSpec> parse_model(const std::string& path, Diagnostics& diags) {
+std::optional<ModelSpec> parse_model(const std::string& path, Diagnostics& diags, const SceneRequest* request) {
   std::ifstream in(path);
   if (!in) {
     diags.error({path, 0, 0}, "cannot open the model file", "check the path");
@@ -715,7 +899,7 @@ std::optional<ModelSpec> parse_model(const std::string& path, Diagnostics& diags
   }
   std::stringstream ss;
   ss << in.rdbuf();
-  return parse_model_text(ss.str(), path, diags);
+  return parse_model_text(ss.str(), path, diags, request);
 }
 
 }  // namespace maggi

@@ -13,6 +13,8 @@ namespace maggi::run {
 // Kernel entry points of one scalar type S; p, u are arrays in parameter_names/input_names order.
 template <class S> struct Kernels {
   using Vector = void (*)(S t, const S* x, const S* p, const S* u, S* out);
+  // reactions, kinetic_energy and constraint_residuals are nullptr when the header was
+  // specialized to a scene that does not ask for them (outputs:)
   Vector rhs = nullptr;                   // xdot (n_state)
   Vector reactions = nullptr;             // lambda (n_constraints)
   Vector kinematics = nullptr;            // qdot (n_coordinates)

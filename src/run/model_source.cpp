@@ -6,11 +6,16 @@
 
 namespace maggi::run {
 
-std::optional<std::string> emit_model_header(const std::string& model_path, std::string* diagnostics) {
+std::optional<std::string> emit_model_header(const std::string& model_path, std::string* diagnostics,
+                                             const maggi::SceneRequest* request) {
   maggi::Diagnostics diags;
-  auto header = maggi::emit_header_for(model_path, diags);
+  auto header = maggi::emit_header_for(model_path, diags, request);
   if (!header && diagnostics) *diagnostics = maggi::format(diags);
   return header;
+}
+
+std::optional<maggi::Specialization> scene_specialization(const Scene& scene, Diagnostics& diags) {
+  return maggi::specialization_for(scene.model_path, scene.request, diags);
 }
 
 std::string model_name(const std::string& model_path) {

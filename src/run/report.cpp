@@ -48,7 +48,8 @@ Columns output_columns(const Problem& pb, const Trajectory<double>& tr, const Ou
 template <class S> std::vector<double> energies(const Problem& pb, const Trajectory<S>& tr) {
   const auto& k = pb.model->kernels<S>();
   std::vector<S> p(pb.p.begin(), pb.p.end()), u(pb.u.begin(), pb.u.end());
-  std::vector<double> e(tr.t.size());
+  std::vector<double> e(tr.t.size(), std::numeric_limits<double>::quiet_NaN());
+  if (!k.kinetic_energy) return e;  // a header specialized without energy: not computed
   for (std::size_t r = 0; r < tr.t.size(); ++r) {
     pb.update_inputs(tr.t[r], u.data());
     e[r] = double(k.kinetic_energy(tr.t[r], tr.row(r), p.data(), u.data()));
@@ -60,6 +61,7 @@ template <class S> double max_residual(const Problem& pb, const Trajectory<S>& t
   const auto& k = pb.model->kernels<S>();
   const int nc = pb.model->n_constraints;
   if (nc == 0) return 0;
+  if (!k.constraint_residuals) return std::numeric_limits<double>::quiet_NaN();  // specialized without residuals
   std::vector<S> p(pb.p.begin(), pb.p.end()), u(pb.u.begin(), pb.u.end()), r(static_cast<std::size_t>(nc));
   double worst = 0;
   for (std::size_t i = 0; i < tr.t.size(); ++i) {

@@ -19,7 +19,8 @@ struct Columns {
 
 Columns output_columns(const Problem& pb, const Trajectory<double>& tr, const Outputs& what);
 
-// Kinetic energy and max |constraint residual| along a trajectory (any precision).
+// Kinetic energy and max |constraint residual| along a trajectory (any precision); NaN where the
+// header has no such kernel (specialized to a scene without energy or residuals).
 template <class S> std::vector<double> energies(const Problem& pb, const Trajectory<S>& tr);
 template <class S> double max_residual(const Problem& pb, const Trajectory<S>& tr);
 

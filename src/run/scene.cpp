@@ -88,6 +88,8 @@ class SceneReader {
       return std::nullopt;
     }
     const std::size_t before = diags_.all().size();
+    read_scene_request(root, path_, sc.request, diags_);
+    sc.outputs = sc.request.outputs;
     bool have_model = false, have_t_end = false, have_interval = false;
     for (const auto& kv : root) {
       const std::string key = kv.first.Scalar();
@@ -114,8 +116,8 @@ class SceneReader {
         have_interval = number(v, sc.output_interval);
         if (have_interval && !(sc.output_interval > 0))
           error(at(v), "output_interval must be positive", "e.g. output_interval: 0.1");
-      } else if (key == "outputs") {
-        read_outputs(v, sc.outputs);
+      } else if (key == "outputs" || key == "effects" || key == "fixed") {
+        // read above, by read_scene_request
       } else if (key == "integrator") {
         sc.integrator_at = at(kv.first);
         read_integrator(v, sc.integrator);
@@ -129,10 +131,15 @@ class SceneReader {
         read_work_precision(v, sc.work_precision);
       } else {
         error(at(kv.first), "unknown key '" + key + "' in scene",
-              "scene keys: model, description, parameters, inputs, initial, velocities, t_start, "
-              "t_end, output_interval, outputs, integrator, analytic, work_precision");
+              "scene keys: model, description, effects, fixed, parameters, inputs, initial, velocities, "
+              "t_start, t_end, output_interval, outputs, integrator, analytic, work_precision");
       }
     }
+    for (const auto& f : sc.request.fixed)
+      for (const auto& p : sc.parameters)
+        if (p.name == f.name)
+          error(p.at, fmt::format("parameter '{}' is fixed by this scene and cannot also be set", p.name),
+                fmt::format("fixed: (line {}) folds it into the generated code; give it in one place", f.at.line));
     if (!have_model)
       error(sc.at, "the scene names no model", "add model: PATH (relative to the scene file)");
     if (!have_t_end) error(sc.at, "the scene has no end time", "add t_end: NUMBER");
@@ -231,23 +238,6 @@ class SceneReader {
       }
       in.f = std::move(*f);
       out.push_back(std::move(in));
-    }
-  }
-
-  void read_outputs(const YAML::Node& v, Outputs& o) {
-    if (!v.IsSequence()) {
-      error(at(v), "outputs must be a list", "e.g. outputs: [state, reactions, energy, residuals]");
-      return;
-    }
-    o = Outputs{false, false, false, false};
-    for (const auto& item : v) {
-      const std::string s = item.Scalar();
-      if (s == "state") o.state = true;
-      else if (s == "reactions") o.reactions = true;
-      else if (s == "energy") o.energy = true;
-      else if (s == "residuals") o.residuals = true;
-      else
-        error(at(item), "unknown output '" + s + "'", "outputs are: state, reactions, energy, residuals");
     }
   }
 
@@ -401,7 +391,7 @@ bool speeds_from_velocities(const Scene& sc, const CompiledModel& m, const Probl
 }  // namespace
 
 std::optional<Problem> bind_scene(const Scene& sc, std::shared_ptr<const CompiledModel> model,
-                                  Diagnostics& diags) {
+                                  Diagnostics& diags, const maggi::Specialization* sp) {
   const std::size_t before = diags.all().size();
   const CompiledModel& m = *model;
   Problem pb;
@@ -409,8 +399,19 @@ std::optional<Problem> bind_scene(const Scene& sc, std::shared_ptr<const Compile
   pb.p = m.default_parameters;
   pb.u = m.default_inputs;
 
+  // a value for a name the specialization dropped with a disabled effect: said, then skipped
+  const auto dropped = [&](const std::string& name, const SourceLoc& at, const char* what) {
+    if (!sp) return false;
+    const auto& list = std::string(what) == "parameter" ? sp->dropped_parameters : sp->dropped_inputs;
+    if (std::find(list.begin(), list.end(), name) == list.end()) return false;
+    diags.warning(at, fmt::format("{} '{}' is used only by effects this scene disables ({}): its value is ignored",
+                                  what, name, join(sp->disabled)),
+                  "enable the effect under effects:, or drop the value");
+    return true;
+  };
   for (const auto& nv : sc.parameters) {
     const int i = m.index_of_parameter(nv.name);
+    if (i < 0 && dropped(nv.name, nv.at, "parameter")) continue;
     if (i < 0)
       diags.error(nv.at, "unknown parameter '" + nv.name + "' for model " + m.name,
                         m.parameter_names.empty() ? "the model has no parameters"
@@ -420,6 +421,7 @@ std::optional<Problem> bind_scene(const Scene& sc, std::shared_ptr<const Compile
   }
   for (const auto& in : sc.inputs) {
     const int i = m.index_of_input(in.name);
+    if (i < 0 && dropped(in.name, in.at, "input")) continue;
     if (i < 0) {
       diags.error(in.at, "unknown input '" + in.name + "' for model " + m.name,
                         m.input_names.empty() ? "the model has no inputs"
@@ -473,7 +475,22 @@ std::optional<Problem> bind_scene(const Scene& sc, std::shared_ptr<const Compile
                       "initial: must give every state of model " + m.name + ": " + state_list(m) +
                           " (the speeds may come from velocities: instead)");
   }
-  if (diags.all().size() != before) return std::nullopt;
+  // an output the header has no code for (it was specialized without it, or is hand-written so)
+  const auto needs = [&](bool wanted, bool have, const char* output, const char* kernel) {
+    if (!wanted || have) return;
+    diags.error(sc.request.outputs_at.line ? sc.request.outputs_at : sc.at,
+                fmt::format("the scene asks for {} but the model's header has no {} function", output, kernel),
+                "the header was generated without it: list the output under outputs: when generating "
+                "(maggi-gen MODEL --scene SCENE), or drop it here");
+  };
+  needs(sc.outputs.reactions, m.f64.reactions != nullptr, "reactions", "reactions");
+  needs(sc.outputs.energy, m.f64.kinetic_energy != nullptr, "energy", "kinetic_energy");
+  needs(sc.outputs.residuals, m.f64.constraint_residuals != nullptr, "residuals", "constraint_residuals");
+  const auto errors_since = [&] {
+    return std::any_of(diags.all().begin() + std::ptrdiff_t(before), diags.all().end(),
+                       [](const Diagnostic& d) { return d.severity == Severity::error; });
+  };
+  if (errors_since()) return std::nullopt;
   if (have_velocities && !speeds_from_velocities(sc, m, pb, pb.x0, diags)) return std::nullopt;
 
   // autonomy: constant inputs and xdot unchanged when only t moves (bitwise)

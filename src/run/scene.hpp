@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "diag/diagnostics.hpp"
+#include "parse/scene_request.hpp"
 #include "run/compiled_model.hpp"
 #include "run/time_function.hpp"
 
@@ -30,9 +31,9 @@ struct IntegratorSpec {
   long max_steps = 20'000'000;
 };
 
-struct Outputs {
-  bool state = true, reactions = false, energy = false, residuals = false;
-};
+// A scene's `outputs:`, read with its `effects:` and `fixed:` by maggi::read_scene_request (the
+// generator specializes the header to them); without the key: the state only.
+using Outputs = maggi::OutputSelection;
 
 struct NamedValue {
   std::string name;
@@ -62,7 +63,8 @@ struct Scene {
   std::vector<NamedValue> parameters, initial, velocities;  // velocities: "q'" -> value
   std::vector<InputSpec> inputs;
   double t_start = 0, t_end = 0, output_interval = 0;
-  Outputs outputs;
+  Outputs outputs{true, false, false, false};
+  maggi::SceneRequest request;  // effects, fixed parameters, outputs: what the header is specialized to
   IntegratorSpec integrator;
   std::string analytic;  // "" or "free_sled"
   WorkPrecisionSpec work_precision;
@@ -87,7 +89,10 @@ struct Problem {
   double t_end() const { return times.back(); }
 };
 
+// `specialization`: what the header was specialized to (maggi::specialization_for); values the
+// scene gives for parameters or inputs it dropped with a disabled effect are skipped with a
+// warning. Outputs the compiled model has no kernel for are errors.
 std::optional<Problem> bind_scene(const Scene& scene, std::shared_ptr<const CompiledModel> model,
-                                  Diagnostics& diags);
+                                  Diagnostics& diags, const maggi::Specialization* specialization = nullptr);
 
 }  // namespace maggi::run

@@ -42,15 +42,18 @@ std::string executable_identity() {
 
 std::optional<std::string> memoized_model_header(const std::string& model_path,
                                                  const std::string& cache_dir,
-                                                 std::string* diagnostics) {
+                                                 std::string* diagnostics,
+                                                 const maggi::SceneRequest* request) {
   const auto model_text = read_text(model_path);
   const std::string exe = executable_identity();
-  if (!model_text || exe.empty()) return emit_model_header(model_path, diagnostics);
-  const std::uint64_t key = content_hash(*model_text + "\x1f" + exe);
+  if (!model_text || exe.empty()) return emit_model_header(model_path, diagnostics, request);
+  // the specialization is part of the key: a scene's header is not the full model's
+  const std::string specialization = request ? request->fingerprint() : std::string("full");
+  const std::uint64_t key = content_hash(*model_text + "\x1f" + specialization + "\x1f" + exe);
   const std::filesystem::path memo =
       std::filesystem::path(cache_dir) / "headers" / fmt::format("{:016x}.hpp", key);
   if (auto text = read_text(memo.string())) return text;
-  auto header = emit_model_header(model_path, diagnostics);
+  auto header = emit_model_header(model_path, diagnostics, request);
   if (header) {
     std::error_code ec;
     std::filesystem::create_directories(memo.parent_path(), ec);
@@ -72,7 +75,13 @@ std::optional<Session> open_session(const SessionRequest& req, int* exit_code) {
   if (req.t_end) scene->t_end = *req.t_end;
   std::optional<std::string> header;
   std::string name;
+  std::optional<maggi::Specialization> specialization;
   if (!req.header_path.empty()) {
+    if (!scene->request.all_effects || !scene->request.fixed.empty())
+      diags.warning(scene->request.effects_at.line ? scene->request.effects_at : scene->request.fixed_at,
+                    "the scene's effects: and fixed: shape a generated header; --header " + req.header_path +
+                        " is used as it is",
+                    "generate the header with maggi-gen MODEL --scene " + scene->path + " -o FILE");
     header = read_text(req.header_path);
     if (!header) {
       std::cerr << req.header_path << ": error: cannot read the header\n";
@@ -81,8 +90,16 @@ std::optional<Session> open_session(const SessionRequest& req, int* exit_code) {
     }
     name = namespace_of(*header);
   } else {
+    // checked on every run (a cached header says nothing about the scene's names)
+    specialization = scene_specialization(*scene, diags);
+    std::cerr << format(diags);
+    if (!specialization) {
+      *exit_code = kBadInput;
+      return std::nullopt;
+    }
+    diags = Diagnostics{};
     std::string diagnostics;
-    header = memoized_model_header(scene->model_path, default_cache_dir(), &diagnostics);
+    header = memoized_model_header(scene->model_path, default_cache_dir(), &diagnostics, &scene->request);
     if (!header) {
       std::cerr << diagnostics;
       Diagnostic d{Severity::error, scene->model_at, "the model '" + scene->model_path + "' has errors",
@@ -104,12 +121,13 @@ std::optional<Session> open_session(const SessionRequest& req, int* exit_code) {
     *exit_code = kCompileFailed;
     return std::nullopt;
   }
-  auto problem = bind_scene(*scene, model, diags);
+  auto problem = bind_scene(*scene, model, diags, specialization ? &*specialization : nullptr);
+  std::cerr << format(diags);
   if (!problem) {
-    std::cerr << format(diags);
     *exit_code = kBadInput;
     return std::nullopt;
   }
+  s.specialization = std::move(specialization);
   s.scene = std::move(*scene);
   s.problem = std::move(*problem);
   *exit_code = kOk;

@@ -11,16 +11,22 @@ namespace maggi::run {
 
 enum ExitCode { kOk = 0, kBadInput = 1, kUsage = 2, kCompileFailed = 3, kIntegrationFailed = 4 };
 
-// The emitted header for a model file through maggi::emit_header_for; nullopt with the
-// pipeline's diagnostics rendered into *diagnostics.
-std::optional<std::string> emit_model_header(const std::string& model_path, std::string* diagnostics);
+// The emitted header for a model file through maggi::emit_header_for, specialized to `request`
+// when given; nullopt with the pipeline's diagnostics rendered into *diagnostics.
+std::optional<std::string> emit_model_header(const std::string& model_path, std::string* diagnostics,
+                                             const maggi::SceneRequest* request = nullptr);
 
-// emit_model_header, memoized in CACHE_DIR/headers under a hash of (model file text, this
-// executable's size and mtime): the emitted text need not be byte-identical from run to run
-// (term order), and the compile cache is keyed by that text.
+// emit_model_header, memoized in CACHE_DIR/headers under a hash of (model file text, the
+// request's fingerprint, this executable's size and mtime): the emitted text need not be
+// byte-identical from run to run (term order), and the compile cache is keyed by that text.
 std::optional<std::string> memoized_model_header(const std::string& model_path,
                                                  const std::string& cache_dir,
-                                                 std::string* diagnostics);
+                                                 std::string* diagnostics,
+                                                 const maggi::SceneRequest* request = nullptr);
+
+// The scene's effects, fixed parameters and outputs checked against its model file (parse stage
+// only): errors and warnings into diags; nullopt on errors.
+std::optional<maggi::Specialization> scene_specialization(const Scene& scene, Diagnostics& diags);
 
 // The `name:` of a model file (the emitted header's namespace); empty if it cannot be read.
 std::string model_name(const std::string& model_path);
@@ -28,6 +34,7 @@ std::string model_name(const std::string& model_path);
 struct Session {
   Scene scene;
   Problem problem;
+  std::optional<maggi::Specialization> specialization;  // what the header was specialized to
   BuildOptions build_options;
   BuildInfo build;
 };

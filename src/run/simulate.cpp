@@ -106,6 +106,13 @@ int simulate_main(int argc, char** argv) {
   fmt::print("  model     {} {} ({:.2f} s)\n", session->build.cache_hit ? "cached" : "compiled",
              session->build.directory, session->build.seconds);
   fmt::print("  compiler  {}\n", session->build_options.command_line());
+  if (const auto& sp = session->specialization) {
+    std::vector<std::string> folded;
+    for (const auto& f : sp->folded) folded.push_back(f.name + " = " + f.text);
+    fmt::print("  effects   {}{}{}\n", sp->enabled.empty() ? "none" : fmt::format("{}", fmt::join(sp->enabled, ", ")),
+               sp->disabled.empty() ? "" : fmt::format(" (compiled out: {})", fmt::join(sp->disabled, ", ")),
+               folded.empty() ? "" : fmt::format("; fixed {}", fmt::join(folded, ", ")));
+  }
   if (rs.method == Method::rosenbrock4 || is_cvode(rs.method))
     fmt::print("  jacobian  {}\n", m.jacobian_kind);
   fmt::print("  method    {}\n", describe(rs));
@@ -114,8 +121,10 @@ int simulate_main(int argc, char** argv) {
              st.rejected >= 0 ? fmt::format(" ({} rejected)", st.rejected) : "", st.rhs_evals,
              st.jacobian_evals, st.wall_s * 1e3);
   fmt::print("  final     {}\n", final_state);
-  fmt::print("  energy    T(0) = {:.12g}, T(end) = {:.12g}, max |T - T(0)| = {:.3g}\n", E.front(), E.back(), drift);
-  fmt::print("  residual  max |constraint residual| = {:.3g}\n", max_residual(pb, tr));
+  if (m.f64.kinetic_energy)
+    fmt::print("  energy    T(0) = {:.12g}, T(end) = {:.12g}, max |T - T(0)| = {:.3g}\n", E.front(), E.back(), drift);
+  if (m.f64.constraint_residuals || m.n_constraints == 0)
+    fmt::print("  residual  max |constraint residual| = {:.3g}\n", max_residual(pb, tr));
   if (!csv_path.empty()) fmt::print("  wrote     {} ({} rows: {})\n", csv_path, cols.rows(), fmt::format("{}", fmt::join(cols.names, ",")));
   if (!plot_path.empty()) fmt::print("  wrote     {}\n", plot_path);
   return kOk;

@@ -31,7 +31,7 @@ struct VelocityConstraint {
 struct Assembly {
   GiNaC::ex T;                                 // explicit kinetic_energy + the bodies'
   SourceLoc T_loc;                             // where to point at when T cannot be differentiated
-  std::vector<GiNaC::ex> Q;                    // (n) generalized_forces + forces + torques - dV/dq
+  std::vector<GiNaC::ex> Q;                    // (n) generalized_forces + forces + torques - dV/dq - dD/dq'
   std::vector<VelocityConstraint> constraints; // (m) velocity rows, holonomic, rolling in model order
 };
 
