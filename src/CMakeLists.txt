@@ -1,6 +1,7 @@
 # maggi_core: the four stages as one library; each folder is a stage with one public header.
 maggi_embed_templates(${CMAKE_CURRENT_BINARY_DIR}/templates_embedded.cpp
   ${PROJECT_SOURCE_DIR}/templates/model.hpp.in
+  ${PROJECT_SOURCE_DIR}/templates/null_space_solve.hpp.in
   ${PROJECT_SOURCE_DIR}/templates/latex_doc.tex.in)
 
 add_library(maggi_core STATIC
@@ -13,6 +14,7 @@ add_library(maggi_core STATIC
   derive/quasi_velocity_matrix.cpp
   derive/block_solve.cpp
   derive/maggi_equations.cpp
+  derive/null_space.cpp
   optimize/cse.cpp
   optimize/optimize.cpp
   emit/cpp_printer.cpp

@@ -28,7 +28,22 @@ function(maggi_generate out_var model)
     COMMENT "maggi-gen ${model}")
   set(${out_var} ${${out_var}} ${header} PARENT_SCOPE)
 endfunction()
+# The same model in the null-space formulation, into its own namespace STEM_ns (header STEM_ns.hpp).
+function(maggi_generate_null_space out_var model)
+  get_filename_component(stem ${model} NAME_WE)
+  set(header ${MAGGI_GENERATED_DIR}/${stem}_ns.hpp)
+  add_custom_command(OUTPUT ${header}
+    COMMAND maggi-gen ${PROJECT_SOURCE_DIR}/models/${model} -o ${header} --quiet --formulation null_space
+            --namespace ${stem}_ns
+    DEPENDS maggi-gen ${PROJECT_SOURCE_DIR}/models/${model}
+    COMMENT "maggi-gen ${model} --formulation null_space")
+  set(${out_var} ${${out_var}} ${header} PARENT_SCOPE)
+endfunction()
 set(headers)
+foreach(model sled.yaml sled_dependent.yaml ntrailer/ntrailer_N4.yaml cartesian_pendulum.yaml double_pendulum.yaml
+              turntable_ball.yaml rolling_disk.yaml diff_drive.yaml)
+  maggi_generate_null_space(headers ${model})
+endforeach()
 # N = 16 with a low split threshold, so the part-function form of large kernels is checked too.
 maggi_generate(headers ntrailer/ntrailer_N16.yaml --split-at 300)
 foreach(model sled.yaml sled_dependent.yaml ntrailer/ntrailer_N1.yaml ntrailer/ntrailer_N4.yaml
@@ -41,7 +56,8 @@ add_library(maggi_emitted_models STATIC generated/emitted_models.cpp ${headers})
 target_include_directories(maggi_emitted_models PRIVATE ${MAGGI_GENERATED_DIR})
 target_link_libraries(maggi_emitted_models PRIVATE Eigen3::Eigen)
 target_compile_options(maggi_emitted_models PRIVATE ${MAGGI_STRICT_FLAGS} -O1)
-maggi_add_test(test_generated generated/test_generated.cpp generated/test_models.cpp support/routh_voss.cpp
+maggi_add_test(test_generated generated/test_generated.cpp generated/test_models.cpp generated/test_null_space.cpp
+  support/routh_voss.cpp
   support/allocation_counter.cpp)
 target_link_libraries(test_generated PRIVATE maggi_emitted_models)
 

@@ -35,6 +35,13 @@ int main(int argc, char** argv) {
                  "emit functions with more temporaries than this as part functions (faster to compile)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  app.add_option("--formulation", opt.formulation,
+                 "maggi: Maggi's equations (35b) in the model's speeds; null_space: state (q, q') on a numeric "
+                 "null-space basis of a (no singular set); auto: null_space where the maggi form has a singular set. "
+                 "Default: the model's `formulation:` (maggi)")
+      ->check(CLI::IsMember({"maggi", "null_space", "auto"}));
+  app.add_option("--namespace", opt.namespace_name,
+                 "emit into this C++ namespace instead of the model's name (two variants of one model in one program)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -141,7 +141,8 @@ std::optional<Assembly> assemble(const ModelSpec& spec, Diagnostics& d) {
     const Vec3& w = m.body_frame ? k.omega_b : k.omega;
     for (int i = 0; i < n; ++i) out.Q[i] += dot(m.torque.value, partial(w, spec.coordinates[i].qd));
   }
-  for (int i = 0; i < n; ++i) out.Q[i] -= spec.potential_energy.value.diff(spec.coordinates[i].q);
+  out.V = spec.potential_energy.value;
+  for (int i = 0; i < n; ++i) out.Q[i] -= out.V.diff(spec.coordinates[i].q);
 
   // Eq. (4): the rows, in model order: velocity constraints, holonomic ones differentiated, rolling.
   for (const auto& c : spec.constraints)

@@ -29,7 +29,10 @@ struct SingularSet {
 
 struct MaggiSystem {
   std::string name;
-  int n = 0, m = 0, k = 0;  // coordinates, constraints, independent speeds (k = n - m)
+  Formulation formulation = Formulation::maggi;
+  // coordinates, constraints, speeds in the state: the k = n - m independent ones (maggi) or all
+  // n q' (null_space)
+  int n = 0, m = 0, k = 0;
   GiNaC::symbol t;
   std::vector<GiNaC::symbol> q, qd, qdd;  // (n)
   std::vector<GiNaC::symbol> w;           // (k) independent speeds: quasi-velocities or q' of the Hadamard form
@@ -41,6 +44,11 @@ struct MaggiSystem {
   GiNaC::ex T;
   std::vector<GiNaC::ex> E;   // (n) E_i(T) in q, q', q'', t (Eq. 11)
   std::vector<GiNaC::ex> Q;   // (n) impressed generalized forces (Eq. 12)
+  GiNaC::ex V;                // potential energy V(q,t) already in Q; the energy is T + V
+  GiNaC::matrix rows;              // (m x n) the constraint rows a^k_i as the model gives them (Eq. 4)
+  std::vector<GiNaC::ex> offsets;  // (m) their a^k_{n+1}
+  std::vector<int> holonomic_rows;            // which rows come from f(q,t) = 0 (in row order)
+  std::vector<GiNaC::ex> position_residual;   // f_k(q,t) of those rows: drift at position level
   GiNaC::matrix a;            // (n x n) rows 1..m the constraints, m+1..n the completion (Eq. 19)
   std::vector<GiNaC::ex> a_t; // (n) a^k_{n+1}
   GiNaC::matrix A;            // (n x n) a^{-1} in closed form (Eq. 21); empty when not formed
@@ -56,6 +64,12 @@ struct MaggiSystem {
   std::vector<GiNaC::ex> residual;   // (m)      a^k q' + a^k_{n+1}, in q' symbols
   std::string strategy;              // how a is solved; stated in the emitted header
   std::vector<SingularSet> singular;
+
+  // Formulation::null_space, state x = [q, q'] (the speeds w are the q' symbols): M q'' + h = a^T lambda
+  // (Eqs. 11, 16) with a q'' = gamma, solved in the emitted code on a numeric null-space basis of a.
+  GiNaC::matrix M;             // (n x n) d^2 T / dq'_i dq'_j, the q'' coefficients of E_i (Eq. 11)
+  std::vector<GiNaC::ex> h;    // (n) E_i - Q_i at q'' = 0
+  std::vector<GiNaC::ex> gamma;  // (m) -d/dt(a^k q' + a^k_{n+1}) at q'' = 0: rows differentiated, then enforced (remark 3)
 
   // d(xdot)/dx by forward differentiation through the steps (a linear pass per state direction),
   // formed when the model is small enough for it to pay: xdot = [q', Mbar^{-1} f], so

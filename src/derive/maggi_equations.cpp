@@ -4,6 +4,7 @@
 #include "derive/detail/assemble.hpp"
 #include "derive/detail/block_solve.hpp"
 #include "derive/detail/calculus.hpp"
+#include "derive/detail/null_space.hpp"
 #include "derive/detail/quasi_velocity_matrix.hpp"
 #include "derive/detail/steps.hpp"
 
@@ -170,6 +171,8 @@ std::optional<MaggiSystem> derive(const ModelSpec& spec, Diagnostics& d) {
     return std::nullopt;
   }
   S.Q = as->Q;
+  S.V = as->V;
+  S.formulation = spec.formulation;
 
   // Eq. (19)
   auto qv = detail::quasi_velocity_matrix(spec, as->constraints, sy, point_syms, d);
@@ -182,6 +185,17 @@ std::optional<MaggiSystem> derive(const ModelSpec& spec, Diagnostics& d) {
   S.dependent = qv->dependent;
   S.singular = qv->singular;
   for (const auto& name : S.speed_names) S.wd.push_back(symbol(name + "_dot_"));
+  S.rows = qv->rows;
+  S.offsets = qv->offsets;
+  for (int j = 0; j < S.m; ++j) {
+    if (as->constraints[j].origin != detail::VelocityConstraint::Origin::holonomic) continue;
+    S.holonomic_rows.push_back(j);
+    S.position_residual.push_back(as->constraints[j].position);
+  }
+  if (S.formulation == Formulation::null_space) {
+    detail::null_space_equations(S, p);
+    return S;
+  }
 
   StepBuilder sb(S.steps);
   auto define = [&](const std::string& name, const ex& rhs) { return sb.define(name, rhs); };

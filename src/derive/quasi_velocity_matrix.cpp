@@ -104,6 +104,15 @@ std::optional<QuasiVelocityMatrix> quasi_velocity_matrix(const ModelSpec& spec,
       return std::nullopt;
     }
   }
+  out.rows = matrix(m, n);
+  for (int r = 0; r < m; ++r)
+    for (int c = 0; c < n; ++c) out.rows(r, c) = rows[r][c];
+  out.offsets = offsets;
+  if (spec.completion == Completion::none) {
+    out.a = out.rows;
+    out.a_t = offsets;
+    return out;
+  }
   if (spec.completion == Completion::quasi_velocities) {
     if (static_cast<int>(spec.quasi_velocities.size()) != n - m) {
       d.error(spec.completion_loc,

@@ -5,6 +5,7 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -60,6 +61,28 @@ std::string names(const std::vector<std::string>& v) {
   return s;
 }
 
+// True when the singular set depends on the configuration or time (not only on parameters).
+bool depends_on_configuration(const SingularSet& s, const MaggiSystem& sys) {
+  if (s.expression.has(sys.t)) return true;
+  for (const auto& q : sys.q)
+    if (s.expression.has(q)) return true;
+  return false;
+}
+
+// Derive in the formulation asked for; "auto" derives the model's own and falls back to the null
+// space when that one has a singular set in the configuration (issue 6: no 0/0 where users simulate).
+std::optional<MaggiSystem> derive_as(ModelSpec& spec, const std::string& formulation, Diagnostics& diags) {
+  if (formulation == "maggi") spec.formulation = Formulation::maggi;
+  if (formulation == "null_space") spec.formulation = Formulation::null_space;
+  auto sys = derive(spec, diags);
+  if (!sys || formulation != "auto" || sys->formulation == Formulation::null_space || sys->m == 0) return sys;
+  bool singular = false;
+  for (const auto& s : sys->singular) singular = singular || depends_on_configuration(s, *sys);
+  if (!singular) return sys;
+  spec.formulation = Formulation::null_space;
+  return derive(spec, diags);
+}
+
 }  // namespace
 
 bool write_atomically(const std::string& path, const std::string& text, std::string& error) {
@@ -96,6 +119,17 @@ int run_pipeline(const Options& opt, std::ostream& out, Diagnostics& diags) {
   auto spec = parse_model(opt.model, diags);
   double t_parse = seconds_since(t0);
   if (!spec) return kModelError;
+  if (!opt.namespace_name.empty()) {
+    const std::string& ns = opt.namespace_name;
+    bool ok = !std::isdigit(static_cast<unsigned char>(ns[0]));
+    for (char c : ns) ok = ok && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
+    if (!ok) {
+      diags.error({"--namespace", 0, 0}, fmt::format("'{}' is not a C++ identifier", ns),
+                  "letters, digits and underscores, not starting with a digit");
+      return kUsageError;
+    }
+    spec->name = ns;
+  }
   if (opt.stop_after == Stage::parse) {
     out << fmt::format("parsed {}: model '{}', {} coordinates, {} constraints, {} parameters, {} inputs\n", opt.model,
                        spec->name, spec->n(), spec->m(), spec->parameters.size(), spec->inputs.size());
@@ -104,7 +138,7 @@ int run_pipeline(const Options& opt, std::ostream& out, Diagnostics& diags) {
   auto t1 = Clock::now();
   std::optional<MaggiSystem> sys;
   try {
-    sys = derive(*spec, diags);
+    sys = derive_as(*spec, opt.formulation, diags);
   } catch (const std::exception& e) {
     diags.error({opt.model, 0, 0}, std::string("derivation failed: ") + e.what(),
                 "this is a bug in maggi-gen if the model file is valid; please report it with the model");
@@ -117,8 +151,13 @@ int run_pipeline(const Options& opt, std::ostream& out, Diagnostics& diags) {
     std::vector<std::string> qn;
     for (const auto& c : spec->coordinates) qn.push_back(c.name);
     auto plural = [](int k, const char* word) { return fmt::format("{} {}{}", k, word, k == 1 ? "" : "s"); };
-    out << fmt::format("  n = {} ({}), m = {}, {} ({})\n", plural(sys->n, "coordinate"), names(qn),
-                       plural(sys->m, "constraint"), plural(sys->k, "independent speed"), names(sys->speed_names));
+    if (sys->formulation == Formulation::null_space)
+      out << fmt::format("  n = {} ({}), m = {}, null-space formulation: state (q, q'), {} of freedom\n",
+                         plural(sys->n, "coordinate"), names(qn), plural(sys->m, "constraint"),
+                         plural(sys->n - sys->m, "degree"));
+    else
+      out << fmt::format("  n = {} ({}), m = {}, {} ({})\n", plural(sys->n, "coordinate"), names(qn),
+                         plural(sys->m, "constraint"), plural(sys->k, "independent speed"), names(sys->speed_names));
     out << "  solve of a: " << sys->strategy << "\n";
     if (sys->singular.empty()) out << "  singular sets: none\n";
     for (const auto& s : sys->singular) out << "  singular set: " << s.what << " vanishes where " << s.expression << " = 0\n";
@@ -203,12 +242,13 @@ void ensure_reproducible_term_order(int argc, char** argv) {
   // exec failed: carry on with the order as it comes
 }
 
-std::optional<std::string> emit_header_for(const std::string& model_path, Diagnostics& diags) {
+std::optional<std::string> emit_header_for(const std::string& model_path, Diagnostics& diags,
+                                           const HeaderOptions& options) {
   auto spec = parse_model(model_path, diags);
   if (!spec) return std::nullopt;
   std::optional<MaggiSystem> sys;
   try {
-    sys = derive(*spec, diags);
+    sys = derive_as(*spec, options.formulation, diags);
     if (!sys) return std::nullopt;
     return emit_header(*spec, *sys, optimize(*sys));
   } catch (const std::exception& e) {

@@ -20,14 +20,24 @@ struct Options {
   std::string stats;             // --stats FILE.json
   bool quiet = false;            // no summary
   int split_at = 1500;           // kernels with more temporaries are emitted as part functions
+  // --formulation: "" the model's (`formulation:`, default maggi), "maggi", "null_space", or "auto":
+  // null_space where the model's own formulation has a singular set in the configuration, else it
+  std::string formulation;
+  std::string namespace_name;    // --namespace: emit into this namespace instead of the model's name
 };
 
 enum ExitCode { kOk = 0, kModelError = 1, kUsageError = 2, kIoError = 3 };
 
 int run_pipeline(const Options& opt, std::ostream& out, Diagnostics& diags);
 
+// What a header is generated for, beyond the model file (the runtime's scenes set these).
+struct HeaderOptions {
+  std::string formulation;  // as Options::formulation
+};
+
 // Model file -> header text, for the runtime (simulate) and tests; nullopt on error.
-std::optional<std::string> emit_header_for(const std::string& model_path, Diagnostics& diags);
+std::optional<std::string> emit_header_for(const std::string& model_path, Diagnostics& diags,
+                                           const HeaderOptions& options = {});
 
 // Write `text` to `path` through a temporary in the same folder and a rename, so a failure
 // leaves no file created or truncated.

@@ -59,6 +59,9 @@ class HeaderWriter {
         sys_.n, sys_.m, sys_.k, sys_.n + sys_.k, spec_.parameters.size(), spec_.inputs.size());
     s += fmt::format("inline constexpr const char* model_name = \"{}\";\n", spec_.name);
     s += fmt::format("inline constexpr const char* formulation = \"{}\";\n", formulation());
+    s += fmt::format("// maggi: x = [q, speeds of the completion]; hadamard: the same with the independent q'; "
+                     "null_space: x = [q, q']\n"
+                     "inline constexpr const char* formulation_kind = \"{}\";\n", formulation_kind());
     s += fmt::format("inline constexpr const char* jacobian_kind = \"{}\";\n",
                      sys_.jacobian_symbolic && sys_.k > 0 ? "symbolic" : "central-differences");
     s += quoted_array("state_names", "n_state", state_names());
@@ -73,6 +76,17 @@ class HeaderWriter {
                      defaults.empty() ? std::string("{};\n") : "{{" + join(defaults, ", ") + "}};\n");
     s += quoted_array("input_names", "n_inputs", in);
     s += quoted_array("reaction_names", "n_constraints", rn);
+    s += "\n// Constraint rows given at position level, f_k(q,t) = 0 (position_residuals gives f_k, in this order).\n";
+    std::vector<std::string> hr;
+    for (int j : sys_.holonomic_rows) hr.push_back(std::to_string(j));
+    s += fmt::format("inline constexpr int n_holonomic = {};\n", hr.size());
+    s += fmt::format("inline constexpr std::array<int, n_holonomic> holonomic_rows{}",
+                     hr.empty() ? std::string("{};\n") : "{{" + join(hr, ", ") + "}};\n");
+    s += "// Where this formulation divides by a quantity that can vanish: pivots gives them, in this order.\n";
+    std::vector<std::string> pv;
+    for (const auto& p : sys_.singular) pv.push_back(p.what);
+    s += fmt::format("inline constexpr int n_pivots = {};\n", pv.size());
+    s += quoted_array("pivot_names", "n_pivots", pv);
     s += "\n// Build the structs from arrays in parameter_names / input_names order (for runtimes and sweeps).\n";
     s += from_array("BasicParameters", "parameters_from_array", pn);
     s += from_array("BasicInputs", "inputs_from_array", in);
@@ -158,7 +172,117 @@ class HeaderWriter {
     return t;
   }
 
+  // Fill M, h, a, gamma from the kernel outputs at idx (see optimize.hpp) and solve for q'' (and
+  // lambda_ when `reactions`): after this, qdd_ holds the accelerations.
+  std::string null_space_solve(const Kernel& kr, size_t& idx, bool reactions) const {
+    const int n = sys_.n, m = sys_.m;
+    std::string t = fmt::format("  Scalar M_[{0}][{0}];\n  Scalar h_[{0}];\n  Scalar qdd_[{0}];\n", n);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j <= i; ++j) {
+        t += fmt::format("  M_[{}][{}] = {};\n", i, j, cpp_.print(kr.outputs[idx++]));
+        if (i != j) t += fmt::format("  M_[{}][{}] = M_[{}][{}];\n", j, i, i, j);
+      }
+    for (int i = 0; i < n; ++i) t += fmt::format("  h_[{}] = {};\n", i, cpp_.print(kr.outputs[idx++]));
+    if (m == 0) {
+      t += "  // no constraints: M q'' = -h by LDL^T (Lagrange's equations)\n";
+      for (int i = 0; i < n; ++i) t += fmt::format("  qdd_[{0}] = -h_[{0}];\n", i);
+      t += "  if (detail_::ldlt_factor(M_)) detail_::ldlt_solve(M_, qdd_);\n  else detail_::poison(qdd_);\n";
+      return t;
+    }
+    t += fmt::format("  Scalar a_[{0}][{1}];\n  Scalar g_[{0}];\n", m, n);
+    for (int j = 0; j < m; ++j)
+      for (int i = 0; i < n; ++i) t += fmt::format("  a_[{}][{}] = {};\n", j, i, cpp_.print(kr.outputs[idx++]));
+    for (int j = 0; j < m; ++j) t += fmt::format("  g_[{}] = {};\n", j, cpp_.print(kr.outputs[idx++]));
+    t += "  // Maggi's equations (35b) on an orthonormal null-space basis of a, computed here (QR)\n";
+    t += fmt::format("  detail_::null_space_solve(M_, h_, a_, g_, qdd_, {});\n",
+                     reactions ? "lambda_" : "static_cast<Scalar*>(nullptr)");
+    return t;
+  }
+
   std::string functions(const KernelSet& ks) const {
+    if (sys_.formulation == Formulation::null_space) return null_space_functions(ks) + common_functions(ks);
+    return maggi_functions(ks) + common_functions(ks);
+  }
+
+  std::string null_space_functions(const KernelSet& ks) const {
+    const int n = sys_.n, m = sys_.m;
+    std::string s;
+    {
+      begin(ks.rhs);
+      std::string tail = "  // the coordinates' rates are the state's speeds\n";
+      size_t idx = 0;
+      for (int i = 0; i < n; ++i) tail += fmt::format("  xdot_[{}] = {};\n", i, cpp_.print(ks.rhs.outputs[idx++]));
+      tail += null_space_solve(ks.rhs, idx, false);
+      for (int i = 0; i < n; ++i) tail += fmt::format("  xdot_[{}] = qdd_[{}];\n", n + i, i);
+      s += function(ks.rhs, "rhs",
+                    "// xdot = [q', q'']: M q'' + h = a^T lambda with a q'' = gamma, projected on a numeric null-space\n"
+                    "// basis of a (Maggi's equations (35b) in an orthonormal basis of the admissible velocities).\n",
+                    "Scalar* xdot_", tail);
+    }
+    {
+      begin(ks.reactions);
+      size_t idx = 0;
+      std::string tail = m > 0 ? null_space_solve(ks.reactions, idx, true) : std::string();
+      s += function(ks.reactions, "reactions",
+                    "// The constraint reactions lambda_k (Eq. 50), with Q^(r)_i = sum_k lambda_k a^k_i (Eq. 16), from\n"
+                    "// the range part of E - Q at the accelerations of rhs.\n",
+                    "[[maybe_unused]] Scalar* lambda_", tail);
+    }
+    {
+      begin(ks.kinematics);
+      std::string tail;
+      for (int i = 0; i < n; ++i) tail += fmt::format("  qdot_[{}] = {};\n", i, cpp_.print(ks.kinematics.outputs[i]));
+      s += function(ks.kinematics, "kinematics", "// q': the state's speeds.\n", "Scalar* qdot_", tail);
+    }
+    return s;
+  }
+
+  // The functions every formulation has, after the equations of motion.
+  std::string common_functions(const KernelSet& ks) const {
+    const int n = sys_.n, m = sys_.m;
+    std::string s;
+    begin(ks.kinetic_energy);
+    s += function(ks.kinetic_energy, "kinetic_energy", "// T at the state.\n", "",
+                  fmt::format("  return {};\n", cpp_.print(ks.kinetic_energy.outputs[0])), "Scalar");
+    begin(ks.potential_energy);
+    s += function(ks.potential_energy, "potential_energy", "// V(q,t) (0 when the model has none); the energy is T + V.\n",
+                  "", fmt::format("  return {};\n", cpp_.print(ks.potential_energy.outputs[0])), "Scalar");
+    {
+      begin(ks.constraint_residuals);
+      std::string tail;
+      for (int j = 0; j < m; ++j)
+        tail += fmt::format("  r_[{}] = {};\n", j, cpp_.print(ks.constraint_residuals.outputs[j]));
+      s += function(ks.constraint_residuals, "constraint_residuals",
+                    "// a^k q' + a^k_{n+1} for k = 1..m (Eq. 4): zero up to rounding on the state.\n",
+                    "[[maybe_unused]] Scalar* r_", tail);
+    }
+    s += outputs_function(ks.position_residuals, "position_residuals",
+                          "// f_k(q,t) of the constraints given at position level (holonomic_rows): their drift.\n",
+                          "f_");
+    s += outputs_function(ks.constraint_matrix, "constraint_matrix",
+                          fmt::format("// The constraint rows a^k_i(q,t) as the model gives them, row-major ({} x {}).\n", m, n),
+                          "a_");
+    s += outputs_function(ks.pivots, "pivots",
+                          "// The pivots of this formulation's solve of a (pivot_names): it divides by them.\n", "d_");
+    s += jacobian(ks);
+    s += "// double overloads (the common case; no template argument needed)\n";
+    s += "inline void rhs(double t, const double* x, const Parameters& p, const Inputs& u, double* xdot) {\n"
+         "  rhs<double>(t, x, p, u, xdot);\n}\n";
+    s += "inline void reactions(double t, const double* x, const Parameters& p, const Inputs& u, double* lambda) {\n"
+         "  reactions<double>(t, x, p, u, lambda);\n}\n";
+    return s;
+  }
+
+  // A function writing the kernel's outputs to out[0..].
+  std::string outputs_function(const Kernel& k, const std::string& name, const std::string& doc,
+                               const std::string& out) const {
+    begin(k);
+    std::string tail;
+    for (size_t j = 0; j < k.outputs.size(); ++j) tail += fmt::format("  {}[{}] = {};\n", out, j, cpp_.print(k.outputs[j]));
+    return function(k, name, doc, fmt::format("[[maybe_unused]] Scalar* {}", out), tail);
+  }
+
+  std::string maggi_functions(const KernelSet& ks) const {
     const int n = sys_.n, m = sys_.m, k = sys_.k;
     std::string s;
     {
@@ -197,24 +321,6 @@ class HeaderWriter {
       for (int i = 0; i < n; ++i) tail += fmt::format("  qdot_[{}] = {};\n", i, cpp_.print(ks.kinematics.outputs[i]));
       s += function(ks.kinematics, "kinematics", "// q' = A w + A_{n+1} (Eq. 20).\n", "Scalar* qdot_", tail);
     }
-    begin(ks.kinetic_energy);
-    s += function(ks.kinetic_energy, "kinetic_energy", "// T at the state.\n", "",
-                  fmt::format("  return {};\n", cpp_.print(ks.kinetic_energy.outputs[0])), "Scalar");
-    {
-      begin(ks.constraint_residuals);
-      std::string tail;
-      for (int j = 0; j < m; ++j)
-        tail += fmt::format("  r_[{}] = {};\n", j, cpp_.print(ks.constraint_residuals.outputs[j]));
-      s += function(ks.constraint_residuals, "constraint_residuals",
-                    "// a^k q' + a^k_{n+1} for k = 1..m (Eq. 4): zero up to rounding on the state.\n",
-                    "[[maybe_unused]] Scalar* r_", tail);
-    }
-    s += jacobian(ks);
-    s += "// double overloads (the common case; no template argument needed)\n";
-    s += "inline void rhs(double t, const double* x, const Parameters& p, const Inputs& u, double* xdot) {\n"
-         "  rhs<double>(t, x, p, u, xdot);\n}\n";
-    s += "inline void reactions(double t, const double* x, const Parameters& p, const Inputs& u, double* lambda) {\n"
-         "  reactions<double>(t, x, p, u, lambda);\n}\n";
     return s;
   }
 
@@ -274,7 +380,15 @@ class HeaderWriter {
     return v;
   }
 
+  std::string formulation_kind() const {
+    if (sys_.formulation == Formulation::null_space) return "null_space";
+    return sys_.hadamard ? "hadamard" : "maggi";
+  }
+
   std::string formulation() const {
+    if (sys_.formulation == Formulation::null_space)
+      return "null space: state (q, q'), M q'' + h = a^T lambda with a q'' = gamma, projected on an orthonormal "
+             "basis of the null space of a from a QR at each evaluation (no singular set where a has full rank)";
     if (sys_.hadamard) {
       std::vector<std::string> dep;
       for (int j : sys_.dependent) dep.push_back(spec_.coordinates[j].name + "'");
@@ -360,6 +474,12 @@ std::string emit_header(const ModelSpec& spec, const MaggiSystem& sys, const Ker
       {"M", std::to_string(sys.m)},
       {"K", std::to_string(sys.k)},
       {"STATE", join(w.state_names(), ", ")},
+      {"SPEEDS", sys.formulation == Formulation::null_space ? "the coordinate rates q'"
+                 : sys.hadamard                               ? "the independent coordinate rates (Eq. 36)"
+                                                              : "the quasi-velocities (Eq. 19)"},
+      {"NUMERIC_HELPERS", sys.formulation == Formulation::null_space && sys.m > 0
+                              ? templates::render("null_space_solve.hpp.in", {})
+                              : std::string()},
       {"OPS", fmt::format("rhs {}, reactions {}, kinematics {}, kinetic_energy {}, constraint_residuals {}, jacobian {}",
                           ks.rhs.ops, ks.reactions.ops, ks.kinematics.ops, ks.kinetic_energy.ops,
                           ks.constraint_residuals.ops,

@@ -10,6 +10,16 @@ void append_mass_and_force(const MaggiSystem& s, std::vector<ex>& out) {
     for (int b = 0; b <= a; ++b) out.push_back(s.Mbar(a, b));
   for (int a = 0; a < s.k; ++a) out.push_back(s.f[a]);
 }
+
+// M, h, a and gamma of the null-space formulation (see optimize.hpp for the layout).
+void append_null_space(const MaggiSystem& s, std::vector<ex>& out) {
+  for (int i = 0; i < s.n; ++i)
+    for (int j = 0; j <= i; ++j) out.push_back(s.M(i, j));
+  for (int i = 0; i < s.n; ++i) out.push_back(s.h[i]);
+  for (int j = 0; j < s.m; ++j)
+    for (int i = 0; i < s.n; ++i) out.push_back(s.rows(j, i));
+  for (int j = 0; j < s.m; ++j) out.push_back(s.gamma[j]);
+}
 }  // namespace
 
 KernelSet optimize(const MaggiSystem& s) {
@@ -18,14 +28,18 @@ KernelSet optimize(const MaggiSystem& s) {
   for (int i = 0; i < s.n; ++i) qd.push_back(ex(s.qd[i]).subs(s.qd_alias));
 
   std::vector<ex> rhs = qd;
-  append_mass_and_force(s, rhs);
-  ks.rhs = build_kernel("rhs", rhs, s.steps, true);
-
   std::vector<ex> reac;
-  if (s.m > 0) append_mass_and_force(s, reac);  // without constraints there is nothing to solve for
-  for (int j = 0; j < s.m; ++j) reac.push_back(s.lambda0[j]);
-  for (int j = 0; j < s.m; ++j)
-    for (int b = 0; b < s.k; ++b) reac.push_back(s.lambda_w(j, b));
+  if (s.formulation == Formulation::null_space) {
+    append_null_space(s, rhs);
+    if (s.m > 0) append_null_space(s, reac);
+  } else {
+    append_mass_and_force(s, rhs);
+    if (s.m > 0) append_mass_and_force(s, reac);  // without constraints there is nothing to solve for
+    for (int j = 0; j < s.m; ++j) reac.push_back(s.lambda0[j]);
+    for (int j = 0; j < s.m; ++j)
+      for (int b = 0; b < s.k; ++b) reac.push_back(s.lambda_w(j, b));
+  }
+  ks.rhs = build_kernel("rhs", rhs, s.steps, true);
   ks.reactions = build_kernel("reactions", reac, s.steps, true);
 
   ks.kinematics = build_kernel("kinematics", qd, s.steps);
@@ -33,6 +47,15 @@ KernelSet optimize(const MaggiSystem& s) {
   std::vector<ex> res;
   for (const auto& r : s.residual) res.push_back(r.subs(s.qd_alias));
   ks.constraint_residuals = build_kernel("constraint_residuals", res, s.steps);
+  ks.potential_energy = build_kernel("potential_energy", {s.V}, {});
+  ks.position_residuals = build_kernel("position_residuals", s.position_residual, {});
+  std::vector<ex> rows;
+  for (int j = 0; j < s.m; ++j)
+    for (int i = 0; i < s.n; ++i) rows.push_back(s.rows(j, i));
+  ks.constraint_matrix = build_kernel("constraint_matrix", rows, {});
+  std::vector<ex> piv;
+  for (const auto& p : s.singular) piv.push_back(p.expression);
+  ks.pivots = build_kernel("pivots", piv, {});
   if (s.jacobian_symbolic) {
     const int ns = s.n + s.k;
     std::vector<ex> jac;

@@ -11,8 +11,14 @@ namespace maggi {
 //   kinematics: q' (n);  kinetic_energy: T;  constraint_residuals: a q' + a_t (m)
 //   jacobian:   Mbar lower, f, dq'/dx row-major (n x n_state), then per state j: dMbar_j lower
 //               triangle and df/dx_j (k); empty when the system has no symbolic Jacobian
+// In the null-space formulation rhs and reactions are instead: q' (n; rhs only), M lower triangle
+// (n(n+1)/2), h (n), a row-major (m x n), gamma (m).
+// Both: potential_energy: V;  position_residuals: f_k(q,t) of the holonomic rows;
+//   constraint_matrix: the model's rows a^k_i, row-major (m x n);  pivots: the singular-set
+//   expressions of the formulation (SingularSet::expression), in order.
 struct KernelSet {
   Kernel rhs, reactions, kinematics, kinetic_energy, constraint_residuals, jacobian;
+  Kernel potential_energy, position_residuals, constraint_matrix, pivots;
 };
 
 KernelSet optimize(const MaggiSystem& sys);

@@ -50,7 +50,16 @@ struct QuasiVelocity {
   GiNaC::symbol sym;
 };
 
-enum class Completion { quasi_velocities, dependent };
+enum class Completion { quasi_velocities, dependent, none };  // none: only with the null-space formulation
+
+// How the equations of motion are put (the header says which):
+//   maggi       Maggi's equations (35b) in the independent speeds of the completion (quasi-velocities,
+//               Eq. 19, or the Hadamard form, Eqs. 36-43): smallest state, but a Hadamard partition
+//               divides by its pivots, singular where they vanish;
+//   null_space  state (q, q'): M q'' + h = a^T lambda with a q'' = gamma, projected numerically on an
+//               orthonormal basis of the null space of a (Householder QR in the emitted code at each
+//               evaluation): no singular set wherever a has full rank, twice the state, drift at velocity level.
+enum class Formulation { maggi, null_space };
 
 // A vector in YAML `[ex, ex, ex]` (or `[ex, ex]`, z = 0): components in the space axes unless a
 // `frame: body` says body axes.
@@ -145,6 +154,8 @@ struct ModelSpec {
   std::vector<int> dependent;                   // Completion::dependent: coordinate indices
   std::vector<SourceLoc> dependent_locs;
   SourceLoc completion_loc;
+  Formulation formulation = Formulation::maggi;  // `formulation:`; the CLI or a scene may override it
+  SourceLoc formulation_loc;
 
   int n() const { return static_cast<int>(coordinates.size()); }
   // All constraint rows: velocity, holonomic (differentiated) and one per rolling direction.

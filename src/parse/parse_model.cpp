@@ -18,10 +18,10 @@ using detail::SymbolEntry;
 const std::set<std::string> kTopKeys = {"name",   "description",        "coordinates",      "parameters",
                                         "inputs", "kinetic_energy",     "constraints",      "generalized_forces",
                                         "quasi_velocities", "dependent", "bodies", "potential_energy",
-                                        "forces", "torques", "holonomic_constraints", "rolling"};
+                                        "forces", "torques", "holonomic_constraints", "rolling", "formulation"};
 const char* kTopKeysHint =
     "allowed keys: name, coordinates, parameters, inputs, kinetic_energy, bodies, potential_energy, forces, "
-    "torques, constraints, holonomic_constraints, rolling, generalized_forces, quasi_velocities, dependent";
+    "torques, constraints, holonomic_constraints, rolling, generalized_forces, quasi_velocities, dependent, formulation";
 
 // C++ keywords and the names emitted code or the expression language keeps for itself.
 const std::set<std::string> kReserved = {
@@ -152,6 +152,16 @@ class ModelParser {
     }
     // Completion names are declared before expressions are read so that using one inside an
     // expression is reported as what it is.
+    if (keys.count("formulation")) {
+      const auto& f = keys["formulation"];
+      s.formulation_loc = loc(f);
+      if (!f.IsScalar() || (f.Scalar() != "maggi" && f.Scalar() != "null_space"))
+        d_.error(loc(f), "formulation must be maggi or null_space",
+                 "maggi: Maggi's equations (35b) in the completion's speeds; null_space: state (q, q'), "
+                 "projected on a numeric null-space basis of a (no singular set)");
+      else if (f.Scalar() == "null_space")
+        s.formulation = Formulation::null_space;
+    }
     bool have_qv = keys.count("quasi_velocities"), have_dep = keys.count("dependent");
     if (have_qv && have_dep) {
       d_.error(key_locs_["dependent"], "give either quasi_velocities or dependent, not both",
@@ -265,9 +275,12 @@ class ModelParser {
           s.dependent_locs.push_back(loc(item));
         }
       }
-    } else if (s.m() > 0) {
+    } else if (s.m() > 0 && s.formulation != Formulation::null_space) {
       d_.error({path_, 1, 1}, "the model has constraints but neither quasi_velocities nor dependent",
-               "add `quasi_velocities:` with n - m completing rows (Eq. 19) or `dependent: [...]` (Eq. 36)");
+               "add `quasi_velocities:` with n - m completing rows (Eq. 19) or `dependent: [...]` (Eq. 36), "
+               "or `formulation: null_space`, which needs no completion");
+    } else {
+      s.completion = Completion::none;
     }
     if (d_.has_errors()) return std::nullopt;
     return s;

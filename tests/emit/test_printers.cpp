@@ -107,12 +107,16 @@ TEST_CASE("every template renders, and rendering refuses missing or extra values
   std::map<std::string, std::string> model = {
       {"TITLE", "t"}, {"VERSION", "v"}, {"SOURCE", "s"}, {"DESCRIPTION", ""}, {"FORMULATION", "f"},
       {"STRATEGY", "st"}, {"SINGULAR", "none"}, {"N", "1"}, {"M", "0"}, {"K", "1"}, {"STATE", "x"},
-      {"OPS", "0"}, {"NAMESPACE", "ns"}, {"DECLARATIONS", "// d"}, {"FUNCTIONS", "// f"}};
+      {"OPS", "0"}, {"NAMESPACE", "ns"}, {"DECLARATIONS", "// d"}, {"FUNCTIONS", "// f"},
+      {"SPEEDS", "w"}, {"NUMERIC_HELPERS", ""}};
   std::string out = maggi::templates::render("model.hpp.in", model);
   CHECK(out.find("namespace ns {") != std::string::npos);
   CHECK(out.find('@') == std::string::npos);
   std::string doc = maggi::templates::render("latex_doc.tex.in", {{"TITLE", "T"}, {"VERSION", "1"}, {"BODY", "B"}});
   CHECK(doc.find("\\begin{document}") != std::string::npos);
+  std::string ns = maggi::templates::render("null_space_solve.hpp.in", {});
+  CHECK(ns.find("null_space_solve") != std::string::npos);
+  CHECK(ns.find('@') == std::string::npos);
   auto missing = model;
   missing.erase("OPS");
   CHECK_THROWS_AS(maggi::templates::render("model.hpp.in", missing), std::invalid_argument);

@@ -13,6 +13,15 @@
 #include "sled_bodies.hpp"
 #include "sled_dependent.hpp"
 #include "turntable_ball.hpp"
+// null-space variants
+#include "cartesian_pendulum_ns.hpp"
+#include "diff_drive_ns.hpp"
+#include "double_pendulum_ns.hpp"
+#include "ntrailer_N4_ns.hpp"
+#include "rolling_disk_ns.hpp"
+#include "sled_dependent_ns.hpp"
+#include "sled_ns.hpp"
+#include "turntable_ball_ns.hpp"
 
 namespace maggi::test {
 
@@ -43,7 +52,19 @@ namespace maggi::test {
         [](double t, const double* x, const double* p, const double* u, double* J) {                             \
           NS::jacobian<double>(t, x, NS::parameters_from_array(p), NS::inputs_from_array(u), J);                 \
         },                                                                                                       \
-        NS::jacobian_kind                                                                                        \
+        NS::jacobian_kind, NS::formulation_kind, NS::n_holonomic, NS::n_pivots,                                  \
+        [](double t, const double* x, const double* p, const double* u) {                                        \
+          return NS::potential_energy<double>(t, x, NS::parameters_from_array(p), NS::inputs_from_array(u));     \
+        },                                                                                                       \
+        [](double t, const double* x, const double* p, const double* u, double* f) {                             \
+          NS::position_residuals<double>(t, x, NS::parameters_from_array(p), NS::inputs_from_array(u), f);       \
+        },                                                                                                       \
+        [](double t, const double* x, const double* p, const double* u, double* a) {                             \
+          NS::constraint_matrix<double>(t, x, NS::parameters_from_array(p), NS::inputs_from_array(u), a);        \
+        },                                                                                                       \
+        [](double t, const double* x, const double* p, const double* u, double* d) {                             \
+          NS::pivots<double>(t, x, NS::parameters_from_array(p), NS::inputs_from_array(u), d);                   \
+        }                                                                                                        \
   }
 
 const std::vector<EmittedModel>& emitted_models() {
@@ -63,8 +84,24 @@ const std::vector<EmittedModel>& emitted_models() {
   return models;
 }
 
+const std::vector<EmittedModel>& null_space_models() {
+  static const std::vector<EmittedModel> models = {
+      MAGGI_TEST_MODEL(sled_ns, "sled.yaml"),
+      MAGGI_TEST_MODEL(sled_dependent_ns, "sled_dependent.yaml"),
+      MAGGI_TEST_MODEL(ntrailer_N4_ns, "ntrailer/ntrailer_N4.yaml"),
+      MAGGI_TEST_MODEL(cartesian_pendulum_ns, "cartesian_pendulum.yaml"),
+      MAGGI_TEST_MODEL(double_pendulum_ns, "double_pendulum.yaml"),
+      MAGGI_TEST_MODEL(turntable_ball_ns, "turntable_ball.yaml"),
+      MAGGI_TEST_MODEL(rolling_disk_ns, "rolling_disk.yaml"),
+      MAGGI_TEST_MODEL(diff_drive_ns, "diff_drive.yaml"),
+  };
+  return models;
+}
+
 const EmittedModel& emitted_model(const std::string& name) {
   for (const auto& m : emitted_models())
+    if (m.name == name) return m;
+  for (const auto& m : null_space_models())
     if (m.name == name) return m;
   throw std::invalid_argument("no emitted model " + name);
 }

@@ -21,9 +21,17 @@ struct EmittedModel {
   void (*constraint_residuals)(double t, const double* x, const double* p, const double* u, double* r);
   void (*jacobian)(double t, const double* x, const double* p, const double* u, double* J);
   std::string jacobian_kind;
+  std::string formulation_kind;  // maggi, hadamard, null_space
+  int n_holonomic, n_pivots;
+  double (*potential_energy)(double t, const double* x, const double* p, const double* u);
+  void (*position_residuals)(double t, const double* x, const double* p, const double* u, double* f);
+  void (*constraint_matrix)(double t, const double* x, const double* p, const double* u, double* a);
+  void (*pivots)(double t, const double* x, const double* p, const double* u, double* d);
 };
 
 const std::vector<EmittedModel>& emitted_models();
+// The models emitted with --formulation null_space (namespace STEM_ns), state [q, q'].
+const std::vector<EmittedModel>& null_space_models();
 const EmittedModel& emitted_model(const std::string& name);
 
 }  // namespace maggi::test

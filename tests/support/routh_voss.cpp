@@ -1,8 +1,5 @@
 #include "support/routh_voss.hpp"
 
-#include <Eigen/Dense>
-#include <ginac/ginac.h>
-
 #include <stdexcept>
 
 #include "derive/detail/assemble.hpp"
@@ -106,6 +103,58 @@ void RouthVoss::evaluate(double t, const std::vector<double>& x, const std::vect
   }
   Eigen::VectorXd qd = R.fullPivLu().solve(rhs);
   for (int i = 0; i < n; ++i) v[c[i].qd] = qd(i);
+  Eigen::VectorXd qdd, lam;
+  saddle_point(v, R, qdd, lam);
+  xdot.assign(n + k, 0);
+  for (int i = 0; i < n; ++i) xdot[i] = qd(i);
+  for (int a = 0; a < k; ++a) {
+    double wd = num(I.gamma[m + a], v);
+    for (int j = 0; j < n; ++j) wd += R(m + a, j) * qdd(j);
+    xdot[n + a] = wd;
+  }
+  lambda.assign(m, 0);
+  if (!I.dependent.empty()) {
+    // lambda_H = a_dep^T lambda for the normalized rows a_dep^{-1} C of Eq. (40)
+    Eigen::MatrixXd adep(m, m);
+    for (int r = 0; r < m; ++r)
+      for (int j = 0; j < m; ++j) adep(r, j) = R(r, I.dependent[j]);
+    lam = adep.transpose() * lam;
+  }
+  for (int r = 0; r < m; ++r) lambda[r] = lam(r);
+}
+
+void RouthVoss::evaluate_rates(double t, const std::vector<double>& x, const std::vector<double>& p,
+                               const std::vector<double>& u, std::vector<double>& xdot,
+                               std::vector<double>& lambda) const {
+  const Impl& I = *impl_;
+  const int n = I.n, m = I.m;
+  const auto& c = I.spec.coordinates;
+  exmap v;
+  v[I.spec.t] = t;
+  for (int i = 0; i < n; ++i) {
+    v[c[i].q] = x[i];
+    v[c[i].qd] = x[n + i];
+  }
+  for (size_t j = 0; j < p.size(); ++j) v[I.spec.parameters[j].sym] = p[j];
+  for (size_t j = 0; j < u.size(); ++j) v[I.spec.inputs[j].sym] = u[j];
+  Eigen::MatrixXd R(m, n);
+  for (int r = 0; r < m; ++r)
+    for (int j = 0; j < n; ++j) R(r, j) = num(I.R[r][j], v);
+  Eigen::VectorXd qdd, lam;
+  saddle_point(v, R, qdd, lam);
+  xdot.assign(2 * n, 0);
+  for (int i = 0; i < n; ++i) {
+    xdot[i] = x[n + i];
+    xdot[n + i] = qdd(i);
+  }
+  lambda.assign(lam.data(), lam.data() + m);
+}
+
+// [M -C^T; C 0] [q''; lambda] = [Q - h; -gamma] at the values v (q, q', t, parameters, inputs),
+// C the first m rows of R.
+void RouthVoss::saddle_point(exmap& v, const Eigen::MatrixXd& R, Eigen::VectorXd& qdd, Eigen::VectorXd& lambda) const {
+  const Impl& I = *impl_;
+  const int n = I.n, m = I.m;
   Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n + m, n + m);
   Eigen::VectorXd b(n + m);
   for (int i = 0; i < n; ++i) {
@@ -120,23 +169,8 @@ void RouthVoss::evaluate(double t, const std::vector<double>& x, const std::vect
     b(n + r) = -num(I.gamma[r], v);
   }
   Eigen::VectorXd sol = K.fullPivLu().solve(b);
-  xdot.assign(n + k, 0);
-  for (int i = 0; i < n; ++i) xdot[i] = qd(i);
-  for (int a = 0; a < k; ++a) {
-    double wd = num(I.gamma[m + a], v);
-    for (int j = 0; j < n; ++j) wd += R(m + a, j) * sol(j);
-    xdot[n + a] = wd;
-  }
-  lambda.assign(m, 0);
-  Eigen::VectorXd lam = sol.tail(m);
-  if (!I.dependent.empty()) {
-    // lambda_H = a_dep^T lambda for the normalized rows a_dep^{-1} C of Eq. (40)
-    Eigen::MatrixXd adep(m, m);
-    for (int r = 0; r < m; ++r)
-      for (int j = 0; j < m; ++j) adep(r, j) = R(r, I.dependent[j]);
-    lam = adep.transpose() * lam;
-  }
-  for (int r = 0; r < m; ++r) lambda[r] = lam(r);
+  qdd = sol.head(n);
+  lambda = sol.tail(m);
 }
 
 }  // namespace maggi::test

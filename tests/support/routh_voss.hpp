@@ -7,6 +7,9 @@
 // bodies (detail::assemble, checked on its own in tests/derive/test_assemble.cpp) are shared with
 // the code under test.
 #pragma once
+#include <Eigen/Dense>
+#include <ginac/ginac.h>
+
 #include <string>
 #include <vector>
 
@@ -25,10 +28,14 @@ class RouthVoss {
   // lambda in the emitted convention (for the Hadamard form, the normalized rows of Eq. 40).
   void evaluate(double t, const std::vector<double>& x, const std::vector<double>& p, const std::vector<double>& u,
                 std::vector<double>& xdot, std::vector<double>& lambda) const;
+  // x = [q, q'] as in a null-space header: xdot = [q', q''] and lambda of the model's own rows.
+  void evaluate_rates(double t, const std::vector<double>& x, const std::vector<double>& p,
+                      const std::vector<double>& u, std::vector<double>& xdot, std::vector<double>& lambda) const;
 
  private:
   struct Impl;
   Impl* impl_;
+  void saddle_point(GiNaC::exmap& v, const Eigen::MatrixXd& R, Eigen::VectorXd& qdd, Eigen::VectorXd& lambda) const;
 };
 
 }  // namespace maggi::test

@@ -32,6 +32,7 @@ struct Assembly {
   GiNaC::ex T;                                 // explicit kinetic_energy + the bodies'
   SourceLoc T_loc;                             // where to point at when T cannot be differentiated
   std::vector<GiNaC::ex> Q;                    // (n) generalized_forces + forces + torques - dV/dq
+  GiNaC::ex V;                                 // V(q,t), for the energy T + V (0 when none)
   std::vector<VelocityConstraint> constraints; // (m) velocity rows, holonomic, rolling in model order
 };
 

@@ -9,8 +9,10 @@ namespace maggi::detail {
 // The completed matrix a of Eq. (19), constraint rows first; in the Hadamard form the rows of
 // Eq. (40). Reports non-linear rows, rank-deficient constraints and singular completions.
 struct QuasiVelocityMatrix {
-  GiNaC::matrix a;
+  GiNaC::matrix a;             // n x n; m x n (the constraint rows alone) when the model has no completion
   std::vector<GiNaC::ex> a_t;
+  GiNaC::matrix rows;          // m x n: the constraint rows as the model gives them (before any Hadamard solve)
+  std::vector<GiNaC::ex> offsets;
   std::vector<GiNaC::symbol> w;
   std::vector<std::string> speed_names;
   bool hadamard = false;
