@@ -33,6 +33,8 @@ int run_pipeline(const Options& opt, std::ostream& out, Diagnostics& diags);
 // What a header is generated for, beyond the model file (the runtime's scenes set these).
 struct HeaderOptions {
   std::string formulation;  // as Options::formulation
+  // Everything above as text, for caches of emitted headers: extend it with every new field.
+  std::string cache_key() const { return "formulation=" + formulation; }
 };
 
 // Model file -> header text, for the runtime (simulate) and tests; nullopt on error.

@@ -19,6 +19,11 @@ template <class S> struct Kernels {
   Vector constraint_residuals = nullptr;  // a qdot + a_t (n_constraints)
   Vector jacobian = nullptr;              // d(xdot)/dx, row-major (n_state x n_state)
   S (*kinetic_energy)(S t, const S* x, const S* p, const S* u) = nullptr;
+  S (*potential_energy)(S t, const S* x, const S* p, const S* u) = nullptr;  // 0 if the header has none
+  // nullptr when the header lacks them:
+  Vector position_residuals = nullptr;    // f_k(q,t) of the holonomic rows (n_holonomic)
+  Vector constraint_matrix = nullptr;     // a^k_i(q,t), row-major (n_constraints x n_coordinates)
+  Vector pivots = nullptr;                // the formulation's pivots (n_pivots)
 };
 
 struct CompiledModel {
@@ -26,6 +31,12 @@ struct CompiledModel {
   int n_coordinates = 0, n_constraints = 0, n_speeds = 0, n_state = 0, n_parameters = 0,
       n_inputs = 0;
   std::vector<std::string> state_names, parameter_names, input_names, reaction_names;
+  // "maggi", "hadamard" (x = [q, independent speeds]) or "null_space" (x = [q, q'])
+  std::string formulation_kind;
+  int n_holonomic = 0, n_pivots = 0;
+  std::vector<int> holonomic_rows;        // constraint rows given at position level, f_k(q,t) = 0
+  std::vector<std::string> pivot_names;   // where the formulation divides by a quantity that can vanish
+  bool has_potential_energy = false;
   std::vector<double> default_parameters, default_inputs;  // the structs' member initializers
   // the header's jacobian_kind ("symbolic", "central-differences"; "analytic" if it does not
   // say), or the shim's central differences when the header has no jacobian

@@ -1,4 +1,5 @@
 #include "run/cvode.hpp"
+#include "run/singular_monitor.hpp"
 
 #include <cmath>
 #include <cstdlib>
@@ -117,6 +118,7 @@ void integrate_cvode(const Problem& pb, const RunSettings& rs, Trajectory<double
   out.n_state = n;
   out.t.resize(times.size());
   out.x.resize(times.size() * std::size_t(n));
+  SingularSetMonitor<double> singular(pb);
   const auto record = [&](std::size_t k, double t) {
     out.t[k] = t;
     double* r = out.row(k);
@@ -127,6 +129,7 @@ void integrate_cvode(const Problem& pb, const RunSettings& rs, Trajectory<double
                                            "(unstable step size or a singular model)", t),
                                t);
     }
+    singular.check(t, r);
     if (rs.progress) rs.progress(t);
   };
   record(0, times.front());

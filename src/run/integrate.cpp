@@ -1,5 +1,6 @@
 #include "run/integrate.hpp"
 #include "run/cvode.hpp"
+#include "run/singular_monitor.hpp"
 
 #ifndef BOOST_UBLAS_NDEBUG
 #define BOOST_UBLAS_NDEBUG 1
@@ -74,10 +75,12 @@ template <class S> struct OdeJacobian {
   }
 };
 
-// Records states on the grid, reports progress, stops on non-finite values.
+// Records states on the grid, reports progress, stops on non-finite values and at the
+// formulation's singular set.
 template <class S> struct Recorder {
   Trajectory<S>& out;
   const RunSettings& rs;
+  SingularSetMonitor<S> singular;
   std::size_t k = 0;
   template <class State> void operator()(const State& x, S t) {
     S* r = out.row(k);
@@ -89,6 +92,7 @@ template <class S> struct Recorder {
                                            "(unstable step size or a singular model)", double(t)),
                                double(t));
     }
+    singular.check(t, r);
     ++k;
     if (rs.progress) rs.progress(double(t));
   }
@@ -297,7 +301,7 @@ RunStats integrate(const Problem& pb, const RunSettings& rs, Trajectory<S>& out)
   std::vector<S> times(pb.times.begin(), pb.times.end());
   RunStats stats;
   Evaluator<S> ev(pb, stats);
-  Recorder<S> rec{out, rs};
+  Recorder<S> rec{out, rs, SingularSetMonitor<S>(pb)};
   if (rs.method == Method::rk4 && !(rs.step > 0))
     throw IntegrationError("rk4 needs a fixed step size", pb.t0());
 

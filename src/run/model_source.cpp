@@ -6,9 +6,10 @@
 
 namespace maggi::run {
 
-std::optional<std::string> emit_model_header(const std::string& model_path, std::string* diagnostics) {
+std::optional<std::string> emit_model_header(const std::string& model_path, const maggi::HeaderOptions& options,
+                                             std::string* diagnostics) {
   maggi::Diagnostics diags;
-  auto header = maggi::emit_header_for(model_path, diags);
+  auto header = maggi::emit_header_for(model_path, diags, options);
   if (!header && diagnostics) *diagnostics = maggi::format(diags);
   return header;
 }

@@ -13,6 +13,29 @@
 
 namespace maggi::run {
 
+template <class S>
+void constraint_residuals(const Problem& pb, S t, const S* x, const S* p, const S* u, S* r, S* work) {
+  const CompiledModel& m = *pb.model;
+  const auto& k = m.kernels<S>();
+  if (m.n_constraints == 0) return;
+  k.constraint_residuals(t, x, p, u, r);
+  if (m.n_holonomic == 0 || !k.position_residuals) return;
+  k.position_residuals(t, x, p, u, work);
+  for (int j = 0; j < m.n_holonomic; ++j) r[m.holonomic_rows[std::size_t(j)]] = work[j];
+}
+
+template <class S> S energy(const Problem& pb, S t, const S* x, const S* p, const S* u) {
+  const auto& k = pb.model->kernels<S>();
+  return k.kinetic_energy(t, x, p, u) + k.potential_energy(t, x, p, u);
+}
+
+template void constraint_residuals(const Problem&, double, const double*, const double*, const double*, double*,
+                                   double*);
+template void constraint_residuals(const Problem&, long double, const long double*, const long double*,
+                                   const long double*, long double*, long double*);
+template double energy(const Problem&, double, const double*, const double*, const double*);
+template long double energy(const Problem&, long double, const long double*, const long double*, const long double*);
+
 Columns output_columns(const Problem& pb, const Trajectory<double>& tr, const Outputs& what) {
   const CompiledModel& m = *pb.model;
   const auto& k = m.f64;
@@ -25,7 +48,7 @@ Columns output_columns(const Problem& pb, const Trajectory<double>& tr, const Ou
     for (int i = 0; i < m.n_constraints; ++i) c.names.push_back(fmt::format("residual_{}", i + 1));
   const std::size_t nr = tr.t.size();
   c.values.reserve(nr * c.names.size());
-  std::vector<double> u = pb.u, buf(std::size_t(std::max(m.n_constraints, 1)));
+  std::vector<double> u = pb.u, buf(std::size_t(std::max(m.n_constraints, 1))), work(buf.size());
   for (std::size_t r = 0; r < nr; ++r) {
     const double t = tr.t[r];
     const double* x = tr.row(r);
@@ -36,9 +59,9 @@ Columns output_columns(const Problem& pb, const Trajectory<double>& tr, const Ou
       k.reactions(t, x, pb.p.data(), u.data(), buf.data());
       c.values.insert(c.values.end(), buf.begin(), buf.begin() + m.n_constraints);
     }
-    if (what.energy) c.values.push_back(k.kinetic_energy(t, x, pb.p.data(), u.data()));
+    if (what.energy) c.values.push_back(energy(pb, t, x, pb.p.data(), u.data()));
     if (what.residuals && m.n_constraints > 0) {
-      k.constraint_residuals(t, x, pb.p.data(), u.data(), buf.data());
+      constraint_residuals(pb, t, x, pb.p.data(), u.data(), buf.data(), work.data());
       c.values.insert(c.values.end(), buf.begin(), buf.begin() + m.n_constraints);
     }
   }
@@ -46,25 +69,23 @@ Columns output_columns(const Problem& pb, const Trajectory<double>& tr, const Ou
 }
 
 template <class S> std::vector<double> energies(const Problem& pb, const Trajectory<S>& tr) {
-  const auto& k = pb.model->kernels<S>();
   std::vector<S> p(pb.p.begin(), pb.p.end()), u(pb.u.begin(), pb.u.end());
   std::vector<double> e(tr.t.size());
   for (std::size_t r = 0; r < tr.t.size(); ++r) {
     pb.update_inputs(tr.t[r], u.data());
-    e[r] = double(k.kinetic_energy(tr.t[r], tr.row(r), p.data(), u.data()));
+    e[r] = double(energy(pb, tr.t[r], tr.row(r), p.data(), u.data()));
   }
   return e;
 }
 
 template <class S> double max_residual(const Problem& pb, const Trajectory<S>& tr) {
-  const auto& k = pb.model->kernels<S>();
   const int nc = pb.model->n_constraints;
   if (nc == 0) return 0;
-  std::vector<S> p(pb.p.begin(), pb.p.end()), u(pb.u.begin(), pb.u.end()), r(static_cast<std::size_t>(nc));
+  std::vector<S> p(pb.p.begin(), pb.p.end()), u(pb.u.begin(), pb.u.end()), r(static_cast<std::size_t>(nc)), w(r);
   double worst = 0;
   for (std::size_t i = 0; i < tr.t.size(); ++i) {
     pb.update_inputs(tr.t[i], u.data());
-    k.constraint_residuals(tr.t[i], tr.row(i), p.data(), u.data(), r.data());
+    constraint_residuals(pb, tr.t[i], tr.row(i), p.data(), u.data(), r.data(), w.data());
     for (S v : r) worst = std::max(worst, double(std::abs(v)));
   }
   return worst;

@@ -9,7 +9,14 @@
 
 namespace maggi::run {
 
-// Table of outputs on the grid: t, the states, reactions, energy (T), residual_1..m.
+// The m constraint residuals at a state: a^k q' + a^k_{n+1} for rows given in velocity form, f_k(q,t)
+// for those given at position level (holonomic_rows); work holds n_holonomic values.
+template <class S>
+void constraint_residuals(const Problem& pb, S t, const S* x, const S* p, const S* u, S* r, S* work);
+// T + V.
+template <class S> S energy(const Problem& pb, S t, const S* x, const S* p, const S* u);
+
+// Table of outputs on the grid: t, the states, reactions, energy (T + V), residual_1..m (above).
 struct Columns {
   std::vector<std::string> names;
   std::vector<double> values;  // (rows x names.size()), row-major
@@ -19,7 +26,7 @@ struct Columns {
 
 Columns output_columns(const Problem& pb, const Trajectory<double>& tr, const Outputs& what);
 
-// Kinetic energy and max |constraint residual| along a trajectory (any precision).
+// Energy T + V and max |constraint residual| (above) along a trajectory (any precision).
 template <class S> std::vector<double> energies(const Problem& pb, const Trajectory<S>& tr);
 template <class S> double max_residual(const Problem& pb, const Trajectory<S>& tr);
 

@@ -127,10 +127,20 @@ class SceneReader {
                 "the one known closed form is 'free_sled' (the force-free Chaplygin sleigh)");
       } else if (key == "work_precision") {
         read_work_precision(v, sc.work_precision);
+      } else if (key == "formulation") {
+        sc.formulation_at = at(v);
+        if (!v.IsScalar() || (v.Scalar() != "auto" && v.Scalar() != "maggi" && v.Scalar() != "null_space"))
+          error(at(v), "formulation must be auto, maggi or null_space",
+                "auto picks null_space where the model's own formulation has a singular set");
+        else
+          sc.formulation = v.Scalar();
+      } else if (key == "stabilization") {
+        read_stabilization(v, sc.stabilization);
       } else {
         error(at(kv.first), "unknown key '" + key + "' in scene",
               "scene keys: model, description, parameters, inputs, initial, velocities, t_start, "
-              "t_end, output_interval, outputs, integrator, analytic, work_precision");
+              "t_end, output_interval, outputs, integrator, analytic, work_precision, formulation, "
+              "stabilization");
       }
     }
     if (!have_model)
@@ -198,6 +208,33 @@ class SceneReader {
     if (!fs::is_regular_file(p))
       error(at(v), "unknown model '" + v.Scalar() + "': no such file " + sc.model_path,
             "the model path is relative to the scene file's folder");
+  }
+
+  // stabilization: none | baumgarte | projection, or {method: baumgarte, alpha: 50}
+  void read_stabilization(const YAML::Node& v, StabilizationSpec& st) {
+    st.at = at(v);
+    const char* hint = "stabilization: none, baumgarte, projection, or {method: baumgarte, alpha: 50}";
+    const auto method = [&](const YAML::Node& n) {
+      if (!n.IsScalar()) return error(at(n), "stabilization method must be none, baumgarte or projection", hint);
+      const std::string& m = n.Scalar();
+      if (m == "none") st.method = Stabilization::none;
+      else if (m == "baumgarte") st.method = Stabilization::baumgarte;
+      else if (m == "projection") st.method = Stabilization::projection;
+      else error(at(n), "unknown stabilization '" + m + "'", hint);
+    };
+    if (!v.IsMap()) return method(v);
+    for (const auto& kv : v) {
+      const std::string k = kv.first.Scalar();
+      if (k == "method") method(kv.second);
+      else if (k == "alpha") {
+        if (number(kv.second, st.alpha) && !(st.alpha > 0))
+          error(at(kv.second), "alpha must be positive (1/time)", "omit it for the rule from the step size");
+      } else {
+        error(at(kv.first), "unknown key '" + k + "' in stabilization", hint);
+      }
+    }
+    if (st.alpha > 0 && st.method != Stabilization::baumgarte)
+      error(st.at, "alpha is the Baumgarte gain: it needs method: baumgarte", hint);
   }
 
   void read_values(const YAML::Node& v, std::vector<NamedValue>& out, const char* section) {
@@ -360,16 +397,26 @@ bool speeds_from_velocities(const Scene& sc, const CompiledModel& m, const Probl
   for (int j = 0; j < ns; ++j) x[std::size_t(nq + j)] = 0;
   k.kinematics(t0, x.data(), pb.p.data(), pb.u.data(), qd.data());
   const std::vector<double> qd0 = qd;
-  Eigen::MatrixXd K(Eigen::Index(rows.size()), ns);
-  Eigen::VectorXd b(Eigen::Index(rows.size()));
+  // The given rates, and the constraints a q' + a_t = 0 as further rows: with speeds that satisfy
+  // the constraints by construction (Maggi's quasi-velocities) these rows vanish; with the q'
+  // themselves as speeds (null space) they complete rates not given and reject inconsistent ones.
+  const int nc = m.n_constraints;
+  std::vector<double> res0(std::size_t(nc)), res(std::size_t(nc));
+  k.constraint_residuals(t0, x.data(), pb.p.data(), pb.u.data(), res0.data());
+  const Eigen::Index nr = Eigen::Index(rows.size()) + nc;
+  Eigen::MatrixXd K(nr, ns);
+  Eigen::VectorXd b(nr);
   for (int j = 0; j < ns; ++j) {
     for (int i = 0; i < ns; ++i) x[std::size_t(nq + i)] = i == j ? 1 : 0;
     k.kinematics(t0, x.data(), pb.p.data(), pb.u.data(), qd.data());
+    k.constraint_residuals(t0, x.data(), pb.p.data(), pb.u.data(), res.data());
     for (std::size_t r = 0; r < rows.size(); ++r)
       K(Eigen::Index(r), j) = qd[std::size_t(rows[r])] - qd0[std::size_t(rows[r])];
+    for (int c = 0; c < nc; ++c) K(Eigen::Index(rows.size()) + c, j) = res[std::size_t(c)] - res0[std::size_t(c)];
   }
   for (std::size_t r = 0; r < rows.size(); ++r)
     b(Eigen::Index(r)) = target[r] - qd0[std::size_t(rows[r])];
+  for (int c = 0; c < nc; ++c) b(Eigen::Index(rows.size()) + c) = -res0[std::size_t(c)];
   const auto qr = K.colPivHouseholderQr();
   if (qr.rank() < ns) {
     std::vector<std::string> speeds(m.state_names.begin() + nq, m.state_names.end());
@@ -386,6 +433,9 @@ bool speeds_from_velocities(const Scene& sc, const CompiledModel& m, const Probl
       detail += fmt::format("{}{}' = {:.6g} (the constraints allow {:.6g})", r ? ", " : "",
                             m.state_names[std::size_t(rows[r])], target[r],
                             target[r] + misfit(Eigen::Index(r)));
+    for (int c = 0; c < nc; ++c)
+      if (std::abs(misfit(Eigen::Index(rows.size()) + c)) > 1e-9 * scale)
+        detail += fmt::format(", constraint {} off by {:.3g}", c + 1, misfit(Eigen::Index(rows.size()) + c));
     std::vector<std::string> speeds(m.state_names.begin() + nq, m.state_names.end());
     diags.error(sc.velocities_at,
                       "inconsistent initial velocities: they violate the constraints of model " +

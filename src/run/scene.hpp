@@ -55,6 +55,14 @@ struct WorkPrecisionSpec {
   IntegratorSpec reference{Method::rkf78, 1e-17, 1e-17, 0, 200'000'000};  // run in long double
 };
 
+// Drift control (issue 6): what is done about constraint residuals growing under integration.
+enum class Stabilization { none, baumgarte, projection };
+struct StabilizationSpec {
+  Stabilization method = Stabilization::none;
+  double alpha = 0;  // baumgarte: the gain (1/time); 0 = the documented rule from the step size
+  SourceLoc at;
+};
+
 struct Scene {
   std::string path;
   std::string model_path;  // resolved relative to the scene file
@@ -65,6 +73,11 @@ struct Scene {
   Outputs outputs;
   IntegratorSpec integrator;
   std::string analytic;  // "" or "free_sled"
+  // "auto" (default): the model's formulation unless it has a singular set in the configuration,
+  // then the null space; "maggi" or "null_space" force one (the header says which it is).
+  std::string formulation = "auto";
+  SourceLoc formulation_at;
+  StabilizationSpec stabilization;
   WorkPrecisionSpec work_precision;
 };
 

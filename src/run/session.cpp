@@ -41,16 +41,17 @@ std::string executable_identity() {
 }  // namespace
 
 std::optional<std::string> memoized_model_header(const std::string& model_path,
+                                                 const maggi::HeaderOptions& options,
                                                  const std::string& cache_dir,
                                                  std::string* diagnostics) {
   const auto model_text = read_text(model_path);
   const std::string exe = executable_identity();
-  if (!model_text || exe.empty()) return emit_model_header(model_path, diagnostics);
-  const std::uint64_t key = content_hash(*model_text + "\x1f" + exe);
+  if (!model_text || exe.empty()) return emit_model_header(model_path, options, diagnostics);
+  const std::uint64_t key = content_hash(*model_text + "\x1f" + options.cache_key() + "\x1f" + exe);
   const std::filesystem::path memo =
       std::filesystem::path(cache_dir) / "headers" / fmt::format("{:016x}.hpp", key);
   if (auto text = read_text(memo.string())) return text;
-  auto header = emit_model_header(model_path, diagnostics);
+  auto header = emit_model_header(model_path, options, diagnostics);
   if (header) {
     std::error_code ec;
     std::filesystem::create_directories(memo.parent_path(), ec);
@@ -82,7 +83,9 @@ std::optional<Session> open_session(const SessionRequest& req, int* exit_code) {
     name = namespace_of(*header);
   } else {
     std::string diagnostics;
-    header = memoized_model_header(scene->model_path, default_cache_dir(), &diagnostics);
+    maggi::HeaderOptions options;
+    options.formulation = scene->formulation;
+    header = memoized_model_header(scene->model_path, options, default_cache_dir(), &diagnostics);
     if (!header) {
       std::cerr << diagnostics;
       Diagnostic d{Severity::error, scene->model_at, "the model '" + scene->model_path + "' has errors",

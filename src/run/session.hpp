@@ -4,6 +4,7 @@
 #include <optional>
 #include <string>
 
+#include "driver/pipeline.hpp"
 #include "run/compiled_model.hpp"
 #include "run/scene.hpp"
 
@@ -13,12 +14,14 @@ enum ExitCode { kOk = 0, kBadInput = 1, kUsage = 2, kCompileFailed = 3, kIntegra
 
 // The emitted header for a model file through maggi::emit_header_for; nullopt with the
 // pipeline's diagnostics rendered into *diagnostics.
-std::optional<std::string> emit_model_header(const std::string& model_path, std::string* diagnostics);
+std::optional<std::string> emit_model_header(const std::string& model_path, const maggi::HeaderOptions& options,
+                                             std::string* diagnostics);
 
-// emit_model_header, memoized in CACHE_DIR/headers under a hash of (model file text, this
-// executable's size and mtime): the emitted text need not be byte-identical from run to run
+// emit_model_header, memoized in CACHE_DIR/headers under a hash of (model file text, options,
+// this executable's size and mtime): the emitted text need not be byte-identical from run to run
 // (term order), and the compile cache is keyed by that text.
 std::optional<std::string> memoized_model_header(const std::string& model_path,
+                                                 const maggi::HeaderOptions& options,
                                                  const std::string& cache_dir,
                                                  std::string* diagnostics);
 

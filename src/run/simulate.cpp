@@ -70,6 +70,12 @@ int simulate_main(int argc, char** argv) {
     return kUsage;
   }
 
+  if (pb.model->n_pivots > 0 && !quiet)
+    std::cerr << sc.path << ": warning: the " << pb.model->formulation_kind << " formulation of model '"
+              << pb.model->name << "' divides by " << fmt::format("{}", fmt::join(pb.model->pivot_names, ", "))
+              << "; the run stops if the trajectory reaches that singular set\n"
+              << "  hint: formulation: null_space (or auto, the default) has none\n";
+
   ProgressBar bar(pb.t0(), pb.t_end(), "simulate");
   rs.progress = [&bar](double t) { bar.update(t); };
   Trajectory<double> tr;
@@ -108,13 +114,16 @@ int simulate_main(int argc, char** argv) {
   fmt::print("  compiler  {}\n", session->build_options.command_line());
   if (rs.method == Method::rosenbrock4 || is_cvode(rs.method))
     fmt::print("  jacobian  {}\n", m.jacobian_kind);
+  fmt::print("  formulation {}{}\n", m.formulation_kind,
+             sc.formulation == "auto" ? " (auto: the null space where the model's own form has a singular set)" : "");
   fmt::print("  method    {}\n", describe(rs));
   fmt::print("  span      t = {:g} .. {:g}, {} outputs\n", pb.t0(), pb.t_end(), tr.t.size());
   fmt::print("  work      {} steps{}, {} rhs evaluations, {} jacobians, {:.3f} ms\n", st.steps,
              st.rejected >= 0 ? fmt::format(" ({} rejected)", st.rejected) : "", st.rhs_evals,
              st.jacobian_evals, st.wall_s * 1e3);
   fmt::print("  final     {}\n", final_state);
-  fmt::print("  energy    T(0) = {:.12g}, T(end) = {:.12g}, max |T - T(0)| = {:.3g}\n", E.front(), E.back(), drift);
+  fmt::print("  energy    E = T + V: E(0) = {:.12g}, E(end) = {:.12g}, max |E - E(0)| = {:.3g}\n", E.front(), E.back(),
+             drift);
   fmt::print("  residual  max |constraint residual| = {:.3g}\n", max_residual(pb, tr));
   if (!csv_path.empty()) fmt::print("  wrote     {} ({} rows: {})\n", csv_path, cols.rows(), fmt::format("{}", fmt::join(cols.names, ",")));
   if (!plot_path.empty()) fmt::print("  wrote     {}\n", plot_path);

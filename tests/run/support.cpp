@@ -33,7 +33,7 @@ std::shared_ptr<const CompiledModel> emitted_model(const std::string& model_rela
   if (auto it = memo.find(model_relative); it != memo.end()) return it->second;
   const std::string path = source_path(model_relative);
   std::string diagnostics;
-  auto header = memoized_model_header(path, default_cache_dir(), &diagnostics);
+  auto header = memoized_model_header(path, {}, default_cache_dir(), &diagnostics);
   INFO(diagnostics);
   REQUIRE(header);
   std::string error;

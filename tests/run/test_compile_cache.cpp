@@ -84,13 +84,13 @@ TEST_CASE("emitted headers are memoized per model text", "[compile_cache]") {
   const fs::path model = dir / "sled.yaml";
   fs::copy_file(source_path("models/sled.yaml"), model);
   std::string diags;
-  const auto h1 = memoized_model_header(model.string(), (dir / "cache").string(), &diags);
+  const auto h1 = memoized_model_header(model.string(), {}, (dir / "cache").string(), &diags);
   INFO(diags);
   REQUIRE(h1);
-  CHECK(memoized_model_header(model.string(), (dir / "cache").string(), &diags) == h1);
+  CHECK(memoized_model_header(model.string(), {}, (dir / "cache").string(), &diags) == h1);
   const std::string changed = replaced(read(model), "s: 0.25", "s: 0.3125");
   std::ofstream(model) << changed;
-  const auto h2 = memoized_model_header(model.string(), (dir / "cache").string(), &diags);
+  const auto h2 = memoized_model_header(model.string(), {}, (dir / "cache").string(), &diags);
   REQUIRE(h2);
   CHECK(*h2 != *h1);
   CHECK(h2->find("0.3125") != std::string::npos);
