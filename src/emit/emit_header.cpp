@@ -84,7 +84,7 @@ class HeaderWriter {
                      hr.empty() ? std::string("{};\n") : "{{" + join(hr, ", ") + "}};\n");
     s += "// Where this formulation divides by a quantity that can vanish: pivots gives them, in this order.\n";
     std::vector<std::string> pv;
-    for (const auto& p : sys_.singular) pv.push_back(p.what);
+    for (const auto& p : sys_.singular) pv.push_back(fmt::format("{} ({})", cpp_.print(p.expression), p.what));
     s += fmt::format("inline constexpr int n_pivots = {};\n", pv.size());
     s += quoted_array("pivot_names", "n_pivots", pv);
     s += "\n// Build the structs from arrays in parameter_names / input_names order (for runtimes and sweeps).\n";

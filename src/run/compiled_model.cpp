@@ -420,7 +420,11 @@ BuildOptions BuildOptions::defaults() {
   BuildOptions o;
   o.cache_dir = default_cache_dir();
   o.compiler = env_or("MAGGI_CXX", "c++");
-  o.flags = {"-std=c++20", "-O2", "-fPIC", "-shared", "-I/usr/include/eigen3"};
+  // Hidden visibility: two objects of models that share a namespace (a model and its null-space or
+  // scene-specialized variant) must not bind each other's inline variables and template functions,
+  // which GCC otherwise exports process-wide (STB_GNU_UNIQUE) even under RTLD_LOCAL. Only the
+  // shim's extern "C" entry points are exported.
+  o.flags = {"-std=c++20", "-O2", "-fPIC", "-shared", "-fvisibility=hidden", "-I/usr/include/eigen3"};
   return o;
 }
 

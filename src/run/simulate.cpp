@@ -84,8 +84,10 @@ int simulate_main(int argc, char** argv) {
     st = integrate(pb, rs, tr);
   } catch (const IntegrationError& e) {
     bar.finish();
+    const bool singular = std::string(e.what()).find("singular set") != std::string::npos;
     std::cerr << sc.path << ": error: integration failed: " << e.what() << "\n"
-              << "  hint: tighten the tolerances, reduce the step, or use rosenbrock4 for stiff scenes\n";
+              << (singular ? "  hint: remove `formulation: maggi` from the scene (auto takes the null space here)\n"
+                           : "  hint: tighten the tolerances, reduce the step, or use rosenbrock4 for stiff scenes\n");
     return kIntegrationFailed;
   }
   bar.finish();

@@ -29,18 +29,24 @@ std::string namespace_from_fixture(const std::string& text) {
 }  // namespace
 
 std::shared_ptr<const CompiledModel> emitted_model(const std::string& model_relative) {
+  return emitted_model(model_relative, maggi::HeaderOptions{});
+}
+
+std::shared_ptr<const CompiledModel> emitted_model(const std::string& model_relative,
+                                                   const maggi::HeaderOptions& options) {
   static std::map<std::string, std::shared_ptr<const CompiledModel>> memo;
-  if (auto it = memo.find(model_relative); it != memo.end()) return it->second;
+  const std::string key = model_relative + "\x1f" + options.cache_key();
+  if (auto it = memo.find(key); it != memo.end()) return it->second;
   const std::string path = source_path(model_relative);
   std::string diagnostics;
-  auto header = memoized_model_header(path, {}, default_cache_dir(), &diagnostics);
+  auto header = memoized_model_header(path, options, default_cache_dir(), &diagnostics);
   INFO(diagnostics);
   REQUIRE(header);
   std::string error;
   auto model = build_model(*header, model_name(path), BuildOptions::defaults(), nullptr, &error);
   INFO(error);
   REQUIRE(model);
-  memo[model_relative] = model;
+  memo[key] = model;
   return model;
 }
 

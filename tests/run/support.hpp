@@ -4,6 +4,7 @@
 #include <memory>
 #include <string>
 
+#include "driver/pipeline.hpp"
 #include "run/compiled_model.hpp"
 #include "run/scene.hpp"
 
@@ -13,6 +14,10 @@ std::string source_path(const std::string& relative);  // relative to the reposi
 
 // models/NAME.yaml through the pipeline (emit_header_for), compiled once per process and cached.
 std::shared_ptr<const CompiledModel> emitted_model(const std::string& model_relative);
+
+// The same in the formulation `options` asks for (e.g. {"null_space"}, {"auto"}).
+std::shared_ptr<const CompiledModel> emitted_model(const std::string& model_relative,
+                                                   const maggi::HeaderOptions& options);
 
 // A hand-written header of tests/run/fixtures, compiled once per process and cached.
 std::shared_ptr<const CompiledModel> fixture_model(const std::string& fixture_file);
