@@ -142,7 +142,8 @@ std::optional<Assembly> assemble(const ModelSpec& spec, Diagnostics& d) {
     const Vec3& w = m.body_frame ? k.omega_b : k.omega;
     for (int i = 0; i < n; ++i) out.Q[i] += dot(m.torque.value, partial(w, spec.coordinates[i].qd));
   }
-  for (int i = 0; i < n; ++i) out.Q[i] -= spec.potential_energy.value.diff(spec.coordinates[i].q);
+  out.V = spec.potential_energy.value;
+  for (int i = 0; i < n; ++i) out.Q[i] -= out.V.diff(spec.coordinates[i].q);
   // Rayleigh's dissipation function: Q_i -= dD/dq'_i.
   for (int i = 0; i < n; ++i) out.Q[i] -= spec.dissipation.value.diff(spec.coordinates[i].qd);
 

@@ -21,6 +21,10 @@ struct Options {
   std::string stats;             // --stats FILE.json
   bool quiet = false;            // no summary
   int split_at = 1500;           // kernels with more temporaries are emitted as part functions
+  // --formulation: "" the model's (`formulation:`, default maggi), "maggi", "null_space", or "auto":
+  // null_space where the model's own formulation has a singular set in the configuration, else it
+  std::string formulation;
+  std::string namespace_name;    // --namespace: emit into this namespace instead of the model's name
   std::string scene;             // --scene SCENE.yaml: specialize to its effects, fixed parameters, outputs
 };
 
@@ -28,10 +32,20 @@ enum ExitCode { kOk = 0, kModelError = 1, kUsageError = 2, kIoError = 3 };
 
 int run_pipeline(const Options& opt, std::ostream& out, Diagnostics& diags);
 
-// Model file -> header text, for the runtime (simulate) and tests; nullopt on error. With a scene
-// request the header is specialized to it (see parse_model).
+// What a header is generated for, beyond the model file (the runtime's scenes set these).
+struct HeaderOptions {
+  std::string formulation;  // as Options::formulation
+  // a scene's effects, fixed parameters and outputs to specialize to (see parse_model)
+  std::optional<SceneRequest> scene;
+  // Everything above as text, for caches of emitted headers: extend it with every new field.
+  std::string cache_key() const {
+    return "formulation=" + formulation + ";" + (scene ? scene->fingerprint() : std::string("full"));
+  }
+};
+
+// Model file -> header text, for the runtime (simulate) and tests; nullopt on error.
 std::optional<std::string> emit_header_for(const std::string& model_path, Diagnostics& diags,
-                                           const SceneRequest* request = nullptr);
+                                           const HeaderOptions& options = {});
 
 // What a scene request does to a model (parse stage only, milliseconds): its errors and warnings
 // in `diags`, nullopt on error. The runtime calls it on every run, also when the header comes

@@ -70,6 +70,12 @@ int simulate_main(int argc, char** argv) {
     return kUsage;
   }
 
+  if (pb.model->n_pivots > 0 && !quiet)
+    std::cerr << sc.path << ": warning: the " << pb.model->formulation_kind << " formulation of model '"
+              << pb.model->name << "' divides by " << fmt::format("{}", fmt::join(pb.model->pivot_names, ", "))
+              << "; the run stops if the trajectory reaches that singular set\n"
+              << "  hint: formulation: null_space (or auto, the default) has none\n";
+
   ProgressBar bar(pb.t0(), pb.t_end(), "simulate");
   rs.progress = [&bar](double t) { bar.update(t); };
   Trajectory<double> tr;
@@ -78,8 +84,10 @@ int simulate_main(int argc, char** argv) {
     st = integrate(pb, rs, tr);
   } catch (const IntegrationError& e) {
     bar.finish();
+    const bool singular = std::string(e.what()).find("singular set") != std::string::npos;
     std::cerr << sc.path << ": error: integration failed: " << e.what() << "\n"
-              << "  hint: tighten the tolerances, reduce the step, or use rosenbrock4 for stiff scenes\n";
+              << (singular ? "  hint: remove `formulation: maggi` from the scene (auto takes the null space here)\n"
+                           : "  hint: tighten the tolerances, reduce the step, or use rosenbrock4 for stiff scenes\n");
     return kIntegrationFailed;
   }
   bar.finish();
@@ -115,6 +123,8 @@ int simulate_main(int argc, char** argv) {
   }
   if (rs.method == Method::rosenbrock4 || is_cvode(rs.method))
     fmt::print("  jacobian  {}\n", m.jacobian_kind);
+  fmt::print("  formulation {}{}\n", m.formulation_kind,
+             sc.formulation == "auto" ? " (auto: the null space where the model's own form has a singular set)" : "");
   fmt::print("  method    {}\n", describe(rs));
   fmt::print("  span      t = {:g} .. {:g}, {} outputs\n", pb.t0(), pb.t_end(), tr.t.size());
   fmt::print("  work      {} steps{}, {} rhs evaluations, {} jacobians, {:.3f} ms\n", st.steps,
@@ -122,7 +132,8 @@ int simulate_main(int argc, char** argv) {
              st.jacobian_evals, st.wall_s * 1e3);
   fmt::print("  final     {}\n", final_state);
   if (m.f64.kinetic_energy)
-    fmt::print("  energy    T(0) = {:.12g}, T(end) = {:.12g}, max |T - T(0)| = {:.3g}\n", E.front(), E.back(), drift);
+    fmt::print("  energy    E = T + V: E(0) = {:.12g}, E(end) = {:.12g}, max |E - E(0)| = {:.3g}\n", E.front(), E.back(),
+               drift);
   if (m.f64.constraint_residuals || m.n_constraints == 0)
     fmt::print("  residual  max |constraint residual| = {:.3g}\n", max_residual(pb, tr));
   if (!csv_path.empty()) fmt::print("  wrote     {} ({} rows: {})\n", csv_path, cols.rows(), fmt::format("{}", fmt::join(cols.names, ",")));
