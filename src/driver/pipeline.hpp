@@ -36,7 +36,7 @@ int run_pipeline(const Options& opt, std::ostream& out, Diagnostics& diags);
 struct HeaderOptions {
   std::string formulation;  // as Options::formulation
   // a scene's effects, fixed parameters and outputs to specialize to (see parse_model)
-  std::optional<SceneRequest> scene;
+  std::optional<SceneRequest> scene{};
   // Everything above as text, for caches of emitted headers: extend it with every new field.
   std::string cache_key() const {
     return "formulation=" + formulation + ";" + (scene ? scene->fingerprint() : std::string("full"));

@@ -31,9 +31,9 @@ struct Loaded {
   }
 };
 
-Loaded load(const std::string& file) {
+Loaded load(const std::string& file, const maggi::SceneRequest* scene = nullptr) {
   maggi::Diagnostics d;
-  auto spec = maggi::parse_model(std::string(MAGGI_SOURCE_DIR) + "/models/" + file, d);
+  auto spec = maggi::parse_model(std::string(MAGGI_SOURCE_DIR) + "/models/" + file, d, scene);
   INFO(maggi::format(d));
   REQUIRE(spec);
   auto as = maggi::detail::assemble(*spec, d);
@@ -128,7 +128,12 @@ TEST_CASE("turntable ball: rheonomic rows v_P - Omega e_z x r_P = 0", "[assemble
 }
 
 TEST_CASE("diff drive: T, wheel torques and the three rolling rows", "[assemble][diff_drive]") {
-  auto P = load("diff_drive.yaml");
+  // the effect drive alone (the others have their own test below)
+  maggi::SceneRequest drive_only;
+  drive_only.scene_file = "drive_only";
+  drive_only.all_effects = false;
+  drive_only.effects = {{"drive", {}}};
+  auto P = load("diff_drive.yaml", &drive_only);
   ex th = P.q(2), xd = P.qd(0), yd = P.qd(1), thd = P.qd(2), pRd = P.qd(3), pLd = P.qd(4);
   ex mc = P.par("mc"), Ic = P.par("Ic"), d = P.par("d"), mw = P.par("mw"), Ja = P.par("Ja"), Jd = P.par("Jd"),
      r = P.par("r"), b = P.par("b");
@@ -144,6 +149,37 @@ TEST_CASE("diff drive: T, wheel torques and the three rolling rows", "[assemble]
   MAGGI_CHECK_SYMBOLIC_EQUAL(P.as.Q[3], P.in("tau_R"));
   MAGGI_CHECK_SYMBOLIC_EQUAL(P.as.Q[4], P.in("tau_L"));
   CHECK(P.as.constraints[1].name == "no_slip");
+}
+
+TEST_CASE("diff drive: each effect's generalized forces, by hand", "[assemble][diff_drive][effects]") {
+  auto P = load("diff_drive.yaml");
+  ex x = P.q(0), th = P.q(2), xd = P.qd(0), yd = P.qd(1), pRd = P.qd(3), pLd = P.qd(4);
+  ex mc = P.par("mc"), d = P.par("d"), mw = P.par("mw"), r = P.par("r"), g = P.par("g"), alpha = P.par("alpha"),
+     Crr = P.par("Crr"), we = P.par("we"), rho = P.par("rho"), CdA = P.par("CdA"), ve = P.par("ve");
+  (void)x;
+  // drag: F = -rho/2 CdA |v| v at the axle midpoint, whose velocity is (x', y'): Q_x, Q_y only
+  ex speed = sqrt(xd * xd + yd * yd + ve * ve);
+  ex Qx = -rho / 2 * CdA * speed * xd, Qy = -rho / 2 * CdA * speed * yd;
+  // slope: V = g sin(alpha) (mc x_G + 2 mw x): -dV/dx = -(mc + 2 mw) g sin(alpha),
+  // -dV/dtheta = mc d g sin(alpha) sin(theta)
+  Qx += -(mc + 2 * mw) * g * sin(alpha);
+  ex Qth = mc * d * g * sin(alpha) * sin(th);
+  // rolling resistance: Crr N r against each wheel's spin, N = (mc + 2 mw) g cos(alpha) / 2
+  ex N = (mc + 2 * mw) * g * cos(alpha) / 2;
+  ex QR = P.in("tau_R") - Crr * N * r * pRd / sqrt(pRd * pRd + we * we);
+  ex QL = P.in("tau_L") - Crr * N * r * pLd / sqrt(pLd * pLd + we * we);
+  MAGGI_CHECK_SYMBOLIC_EQUAL(P.as.Q[0], Qx);
+  MAGGI_CHECK_SYMBOLIC_EQUAL(P.as.Q[1], Qy);
+  MAGGI_CHECK_SYMBOLIC_EQUAL(P.as.Q[2], Qth);
+  MAGGI_CHECK_SYMBOLIC_EQUAL(P.as.Q[3], QR);
+  MAGGI_CHECK_SYMBOLIC_EQUAL(P.as.Q[4], QL);
+  CHECK(P.spec.specialization.enabled == std::vector<std::string>{"drive", "rolling_resistance", "drag", "slope"});
+}
+
+TEST_CASE("sled_spring: the spring's V and Rayleigh D give M - k phi - c phi' on phi", "[assemble][effects]") {
+  auto P = load("sled_spring.yaml");
+  MAGGI_CHECK_SYMBOLIC_EQUAL(P.as.Q[2], P.in("M") - P.par("k") * P.q(2) - P.par("c") * P.qd(2));
+  MAGGI_CHECK_SYMBOLIC_EQUAL(P.as.V, P.par("k") / 2 * pow(P.q(2), 2));
 }
 
 TEST_CASE("angular velocity from elementary rotations: skew(omega) = R' R^T, omega_b = R^T omega", "[assemble][rotation]") {

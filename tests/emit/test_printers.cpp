@@ -108,7 +108,7 @@ TEST_CASE("every template renders, and rendering refuses missing or extra values
       {"TITLE", "t"}, {"VERSION", "v"}, {"SOURCE", "s"}, {"DESCRIPTION", ""}, {"FORMULATION", "f"},
       {"STRATEGY", "st"}, {"SINGULAR", "none"}, {"N", "1"}, {"M", "0"}, {"K", "1"}, {"STATE", "x"},
       {"OPS", "0"}, {"NAMESPACE", "ns"}, {"DECLARATIONS", "// d"}, {"FUNCTIONS", "// f"},
-      {"SPEEDS", "w"}, {"NUMERIC_HELPERS", ""}};
+      {"SPEEDS", "w"}, {"NUMERIC_HELPERS", ""}, {"SPECIALIZATION", ""}};
   std::string out = maggi::templates::render("model.hpp.in", model);
   CHECK(out.find("namespace ns {") != std::string::npos);
   CHECK(out.find('@') == std::string::npos);

@@ -27,6 +27,8 @@ const Expected kCases[] = {
     {"malformed_singular_quasi_velocities.yaml", 9, 6, "leaves the matrix a singular"},
     {"malformed_quasi_velocity_count.yaml", 8, 1, "n - m = 3 - 1 = 2 are needed"},
     {"malformed_singular_pivot.yaml", 8, 1, "pivot block is singular"},
+    {"malformed_effect_key.yaml", 8, 11, "unknown key 'torque' in an effect"},
+    {"malformed_effect_velocity_potential.yaml", 7, 35, "velocity phi' is not allowed here"},
 };
 }  // namespace
 

@@ -79,7 +79,10 @@ Problem bound_scene(const std::string& scene_relative, std::shared_ptr<const Com
 std::string scene_errors(const std::string& scene_relative, std::shared_ptr<const CompiledModel> model) {
   Diagnostics diags;
   auto scene = load_scene(source_path(scene_relative), diags);
-  if (scene) bind_scene(*scene, model, diags);
+  if (!scene) return format(diags);
+  // as a run does: the scene's effects, fixed parameters and outputs against the model file first
+  auto specialization = scene_specialization(*scene, diags);
+  if (specialization) bind_scene(*scene, model, diags, &*specialization);
   return format(diags);
 }
 

@@ -26,7 +26,8 @@ std::shared_ptr<const CompiledModel> fixture_model(const std::string& fixture_fi
 Problem bound_scene(const std::string& scene_relative, std::shared_ptr<const CompiledModel> model,
                     Scene* scene_out = nullptr);
 
-// Diagnostics of loading + binding a scene against `model` (empty when it is fine).
+// Diagnostics of loading a scene, checking its effects, fixed parameters and outputs against its
+// model file, and binding it to `model` (empty when it is fine).
 std::string scene_errors(const std::string& scene_relative, std::shared_ptr<const CompiledModel> model);
 
 }  // namespace maggi::run::test

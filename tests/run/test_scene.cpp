@@ -27,6 +27,11 @@ TEST_CASE("each bad-scene class is a clear error at its place", "[scene]") {
       {"bad_input_expression.yaml", ":3:18: error: bad input expression for 'M': unknown name 'sinn'"},
       {"unknown_method.yaml", ":6:22: error: unknown integrator method 'euler'"},
       {"not_a_number.yaml", ":4:8: error: expected a number, got 'twenty'"},
+      {"unknown_effect.yaml", ":3:17: error: unknown effect 'spring' for model sled"},
+      {"unknown_fixed_parameter.yaml", ":3:9: error: unknown parameter 'J' for model sled"},
+      {"fixed_input.yaml", ":3:15: error: 'X' is not a parameter of model sled: only parameters can be fixed"},
+      {"unknown_output.yaml", ":3:18: error: unknown output 'forces'"},
+      {"fixed_and_set.yaml", ":4:22: error: parameter 's' is fixed by this scene and cannot also be set"},
       {"analytic_with_forces.yaml", ":7:11: error: analytic: free_sled needs the force-free sled: the model's w' = -0.125 differs"},
   };
   std::set<std::string> covered;
