@@ -23,6 +23,7 @@ class Tex {
       names_[sys.qdd[i]] = "\\ddot{" + b + "}";
     }
     for (int b = 0; b < sys.k; ++b) {
+      if (sys.formulation == Formulation::null_space) break;  // the speeds are the q' themselves, named above
       if (sys.hadamard) {
         // Hadamard speeds are the independent q' themselves
         std::string q = sys.speed_names[b].substr(0, sys.speed_names[b].size() - 4);
@@ -79,6 +80,33 @@ std::string broken(const Tex& tex, const ex& e) {
   return s;
 }
 
+// The null-space formulation: the constraint rows as given and how the emitted code solves
+// (no completion, no symbolic inverse).
+std::string null_space_tex(const Tex& tex, const MaggiSystem& sys) {
+  std::string s = "% Eq. (4)\n\\paragraph{Constraint rows, Eq. (4)} $\\mathbf{a}\\,\\dot q + a_{n+1} = 0$ with\n";
+  if (sys.n > 8 || sys.m == 0) {
+    s += "\\begin{align*}\n";
+    std::string sep;
+    for (int r = 0; r < sys.m; ++r)
+      for (int c = 0; c < sys.n; ++c)
+        if (!sys.rows(r, c).is_zero()) {
+          s += sep + fmt::format("a^{{{}}}_{{{}}} &= {}", r + 1, tex.name(sys.q[c]), tex(sys.rows(r, c)));
+          sep = " \\\\\n";
+        }
+    s += (sep.empty() ? "&\\text{(no constraints)}" : "") + std::string("\n\\end{align*}\n\n");
+  } else {
+    s += "\\[\n\\mathbf{a} = " + matrix_tex(tex, sys.rows) + "\n\\]\n\n";
+  }
+  s += "\\paragraph{Null-space formulation} State $(q, \\dot q)$: $M \\ddot q + h = \\mathbf{a}^T \\lambda$ "
+       "(Eqs. 11, 16) with $M_{ij} = \\partial^2 T / \\partial \\dot q_i \\partial \\dot q_j$, $h = E(T)|_{\\ddot q = 0} - Q$, "
+       "and $\\mathbf{a}\\,\\ddot q = \\gamma$, the rows differentiated once more and only then enforced (remark 3). "
+       "The emitted code factors $\\mathbf{a}^T = [Y\\; Z]\\,[R; 0]$ (Householder QR) at each evaluation: "
+       "$R^T p = \\gamma$, $(Z^T M Z)\\, z = -Z^T (h + M Y p)$ (Maggi's equations (35b) in the orthonormal basis $Z$ "
+       "of the admissible velocities), $\\ddot q = Y p + Z z$, and $R \\lambda = Y^T (M \\ddot q + h)$ (Eq. 50). "
+       "Nothing divides by a function of the configuration except where $\\mathbf{a}$ loses rank.\n\n";
+  return s;
+}
+
 }  // namespace
 
 std::string emit_latex(const ModelSpec& spec, const MaggiSystem& sys, bool document) {
@@ -102,9 +130,9 @@ std::string emit_latex(const ModelSpec& spec, const MaggiSystem& sys, bool docum
     s += fmt::format("\\begin{{align*}}\nE_{{{}}}(T) &= {}\n\\end{{align*}}\n", tex.name(sys.q[i]), broken(tex, shown));
   }
   s += "\n";
-  {
-    std::vector<ex> omega;
-    std::string rows;
+  if (sys.formulation == Formulation::null_space) {
+    s += null_space_tex(tex, sys);
+  } else {
     s += "% Eq. (19)\n\\paragraph{Constraint matrix completed with quasi-velocities, Eq. (19)}\n";
     s += "Rows $1..m$ are the constraints ($\\omega^k = 0$), the others the independent speeds.\n";
     if (sys.n > 8) {
@@ -130,10 +158,14 @@ std::string emit_latex(const ModelSpec& spec, const MaggiSystem& sys, bool docum
     s += "\n\\]\n\n";
     }
   }
-  if (sys.A_closed_form) s += "% Eq. (21)\n\\paragraph{Its inverse, Eq. (21)}\n\\[\n\\mathbf{A} = \\mathbf{a}^{-1} = " +
+  if (sys.formulation == Formulation::null_space) {
+    // no completion and no inverse: the emitted code solves numerically (null_space_tex)
+  } else if (sys.A_closed_form) s += "% Eq. (21)\n\\paragraph{Its inverse, Eq. (21)}\n\\[\n\\mathbf{A} = \\mathbf{a}^{-1} = " +
                               matrix_tex(tex, sys.A) + "\n\\]\n\n";
   else s += "\\paragraph{Its inverse} is applied by " + sys.strategy + ".\n\n";
-  if (!sys.qd_closed.empty()) {
+  if (sys.formulation == Formulation::null_space) {
+    // the equations are the ones above, solved numerically
+  } else if (!sys.qd_closed.empty()) {
     eqs("Kinematic equations, Eq. (20)", [&] {
       std::vector<std::string> l;
       for (int i = 0; i < sys.n; ++i) l.push_back(fmt::format("{} &= {}", tex.name(sys.qd[i]), broken(tex, sys.qd_closed[i])));
