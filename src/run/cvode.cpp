@@ -27,6 +27,7 @@ struct CvodeUser {
   std::vector<double> p, u, jac;  // jac: the emitted row-major d(xdot)/dx
   RunStats& stats;
   std::string last_error;
+  std::string last_nonfinite;  // the last right-hand side that was not finite at a finite state
 };
 
 int cv_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* data) {
@@ -36,7 +37,11 @@ int cv_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* data) {
   c.k.rhs(t, N_VGetArrayPointer(y), c.p.data(), c.u.data(), N_VGetArrayPointer(ydot));
   const double* f = N_VGetArrayPointer(ydot);
   for (sunindextype i = 0, n = N_VGetLength(ydot); i < n; ++i)
-    if (!std::isfinite(f[i])) return 1;  // recoverable: CVODE retries with a smaller step
+    if (!std::isfinite(f[i])) {
+      // recoverable: CVODE retries with a smaller step; if it gives up, this says why
+      c.last_nonfinite = nonfinite_rhs_message(c.pb, double(t), N_VGetArrayPointer(y), f);
+      return 1;
+    }
   return 0;
 }
 
@@ -146,8 +151,9 @@ void integrate_cvode(const Problem& pb, const RunSettings& rs, Trajectory<double
                              t);
     if (flag < 0) {
       const std::unique_ptr<char, void (*)(void*)> name(CVodeGetReturnFlagName(flag), std::free);
-      throw IntegrationError(fmt::format("{} failed at t = {:.6g} ({}): {}", name_of(rs.method), t,
-                                         name ? name.get() : "?", user.last_error),
+      throw IntegrationError(fmt::format("{} failed at t = {:.6g} ({}): {}{}", name_of(rs.method), t,
+                                         name ? name.get() : "?", user.last_error,
+                                         user.last_nonfinite.empty() ? "" : "; last " + user.last_nonfinite),
                              t);
     }
     record(k, times[k]);

@@ -42,6 +42,12 @@ template <class S> struct Evaluator {
     ++stats.rhs_evals;
     pb.update_inputs(t, u.data());
     k.rhs(t, x, p.data(), u.data(), xdot);
+    for (int i = 0; i < pb.model->n_state; ++i)
+      if (!std::isfinite(xdot[i])) {
+        const std::string why = nonfinite_rhs_message(pb, t, x, xdot);
+        if (!why.empty()) throw IntegrationError(why, double(t));
+        break;
+      }
   }
   // J = d(xdot)/dx (row-major, the emitted analytic Jacobian); dfdt by central differences
   // unless the problem is autonomous

@@ -448,12 +448,35 @@ bool speeds_from_velocities(const Scene& sc, const CompiledModel& m, const Probl
   return true;
 }
 
+// The null space's speeds are the q' themselves. A scene written for a Hadamard form gives its
+// independent ones (x_dot, phi_dot) under initial:; read those as coordinate rates and let the
+// constraints give the others, as for velocities: (the same scene then runs in either formulation).
+const Scene& with_rates_completed(const Scene& sc, const CompiledModel& m, Scene& storage) {
+  if (m.formulation_kind != "null_space" || !sc.velocities.empty()) return sc;
+  int given = 0;
+  for (const auto& nv : sc.initial) given += m.index_of_state(nv.name) >= m.n_coordinates;
+  if (given == 0 || given == m.n_speeds) return sc;
+  storage = sc;
+  storage.initial.clear();
+  storage.velocities_at = sc.initial_at;
+  for (const auto& nv : sc.initial) {
+    const int i = m.index_of_state(nv.name);
+    if (i >= m.n_coordinates)
+      storage.velocities.push_back({m.state_names[std::size_t(i - m.n_coordinates)] + "'", nv.value, nv.at});
+    else
+      storage.initial.push_back(nv);
+  }
+  return storage;
+}
+
 }  // namespace
 
-std::optional<Problem> bind_scene(const Scene& sc, std::shared_ptr<const CompiledModel> model,
+std::optional<Problem> bind_scene(const Scene& scene, std::shared_ptr<const CompiledModel> model,
                                   Diagnostics& diags) {
   const std::size_t before = diags.all().size();
   const CompiledModel& m = *model;
+  Scene storage;
+  const Scene& sc = with_rates_completed(scene, m, storage);
   Problem pb;
   pb.model = model;
   pb.p = m.default_parameters;

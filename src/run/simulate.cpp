@@ -84,10 +84,13 @@ int simulate_main(int argc, char** argv) {
     st = integrate(pb, rs, tr);
   } catch (const IntegrationError& e) {
     bar.finish();
-    const bool singular = std::string(e.what()).find("singular set") != std::string::npos;
-    std::cerr << sc.path << ": error: integration failed: " << e.what() << "\n"
-              << (singular ? "  hint: remove `formulation: maggi` from the scene (auto takes the null space here)\n"
-                           : "  hint: tighten the tolerances, reduce the step, or use rosenbrock4 for stiff scenes\n");
+    const std::string what = e.what();
+    const char* hint = what.find("singular set") != std::string::npos
+                           ? "remove `formulation: maggi` from the scene (auto takes the null space here)"
+                       : what.find("right-hand side is not finite") != std::string::npos
+                           ? "check the parameters (masses and inertias positive) and the initial state"
+                           : "tighten the tolerances, reduce the step, or use rosenbrock4 for stiff scenes";
+    std::cerr << sc.path << ": error: integration failed: " << what << "\n  hint: " << hint << "\n";
     return kIntegrationFailed;
   }
   bar.finish();

@@ -6,6 +6,7 @@
 #pragma once
 #include <cmath>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include <fmt/format.h>
@@ -48,5 +49,30 @@ template <class S> class SingularSetMonitor {
   const Kernels<S>& k_;
   std::vector<S> p_, u_, now_, first_, previous_;
 };
+
+// A right-hand side that is not finite at a finite state is the model failing there (a reduced mass
+// matrix that is not positive definite, a division by zero): say when, where and which quantity.
+// Empty when xdot is finite.
+template <class S>
+std::string nonfinite_rhs_message(const Problem& pb, S t, const S* x, const S* xdot) {
+  const CompiledModel& m = *pb.model;
+  int bad = -1;
+  for (int i = 0; i < m.n_state && bad < 0; ++i)
+    if (!std::isfinite(xdot[i])) bad = i;
+  if (bad < 0) return {};
+  for (int i = 0; i < m.n_state; ++i)
+    if (!std::isfinite(x[i])) return {};  // the state itself diverged: the recorder says so
+  std::string state;
+  constexpr int kShown = 12;
+  for (int i = 0; i < m.n_state && i < kShown; ++i)
+    state += fmt::format("{}{} = {:.6g}", i ? ", " : "", m.state_names[std::size_t(i)], double(x[i]));
+  if (m.n_state > kShown) state += fmt::format(", ... ({} more)", m.n_state - kShown);
+  const bool acceleration = bad >= m.n_coordinates;
+  return fmt::format("at t = {:.6g} the right-hand side is not finite: d({})/dt = {} at the state [{}]; {}",
+                     double(t), m.state_names[std::size_t(bad)], double(xdot[bad]), state,
+                     acceleration ? "the reduced mass matrix is not positive definite there (or the model divides "
+                                    "by zero: a singular configuration or a parameter outside its range)"
+                                  : "the kinematics divide by zero there (a singular configuration)");
+}
 
 }  // namespace maggi::run

@@ -79,3 +79,44 @@ TEST_CASE("null space and Maggi's quasi-velocities give the same motion where bo
     CHECK(std::abs(Ea[r] - Eb[r]) < 1e-9);
   }
 }
+
+TEST_CASE("a mass matrix that is not positive definite is an error naming the time, the state and the quantity",
+          "[formulations]") {
+  for (const char* formulation : {"maggi", "null_space"}) {
+    DYNAMIC_SECTION(formulation) {
+      auto model = emitted_model("models/sled.yaml", maggi::HeaderOptions{formulation});
+      Scene sc;
+      Problem pb = bound_scene("models/scenes/sled_forced.yaml", model, &sc);  // velocities: both formulations
+      pb.p[std::size_t(model->index_of_parameter("I"))] = -0.4;  // a negative moment of inertia
+      Trajectory<double> tr;
+      try {
+        integrate(pb, RunSettings::from(sc.integrator), tr);
+        FAIL("integrated with a negative inertia");
+      } catch (const IntegrationError& e) {
+        const std::string what = e.what();
+        CHECK(e.time() == 0.0);
+        CHECK(what.find("at t = 0 ") != std::string::npos);
+        CHECK(what.find("not positive definite") != std::string::npos);
+        CHECK(what.find("phi = 0") != std::string::npos);  // the state
+        CHECK(what.find("d(") != std::string::npos);        // the quantity
+      }
+    }
+  }
+}
+
+TEST_CASE("a scene written for the Hadamard form runs in the null space: its speeds are read as rates",
+          "[formulations]") {
+  // sled_dependent's speeds are x_dot, phi_dot; the null space's x_dot, y_dot, phi_dot: y' from the blade
+  auto model = emitted_model("models/sled_dependent.yaml", maggi::HeaderOptions{"null_space"});
+  maggi::Diagnostics diags;
+  auto sc = load_scene(source_path("models/scenes/sled_turning.yaml"), diags);
+  REQUIRE(sc);
+  sc->velocities.clear();
+  sc->initial = {{"x", 0, {}}, {"y", 0, {}}, {"phi", 0.3, {}}, {"x_dot", 2.0, {}}, {"phi_dot", 1.0, {}}};
+  auto pb = bind_scene(*sc, model, diags);
+  INFO(maggi::format(diags));
+  REQUIRE(pb);
+  CHECK(std::abs(pb->x0[3] - 2.0) < 1e-14);  // a least-squares solve: to rounding
+  CHECK(std::abs(pb->x0[4] - 2.0 * std::tan(0.3)) < 1e-14);  // y' = tan(phi) x', to rounding
+  CHECK(std::abs(pb->x0[5] - 1.0) < 1e-14);
+}
