@@ -25,6 +25,9 @@ struct Assignment {
 struct SingularSet {
   std::string what;     // e.g. "pivot of the dependent velocity y'"
   GiNaC::ex expression;  // vanishes on the singular set
+  // Where, in the coordinates when the factors are that simple ("phi = pi/2 + k pi"), else
+  // "EXPR = 0".
+  std::string where() const;
 };
 
 struct MaggiSystem {

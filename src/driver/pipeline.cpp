@@ -160,7 +160,8 @@ int run_pipeline(const Options& opt, std::ostream& out, Diagnostics& diags) {
                          plural(sys->m, "constraint"), plural(sys->k, "independent speed"), names(sys->speed_names));
     out << "  solve of a: " << sys->strategy << "\n";
     if (sys->singular.empty()) out << "  singular sets: none\n";
-    for (const auto& s : sys->singular) out << "  singular set: " << s.what << " vanishes where " << s.expression << " = 0\n";
+    for (const auto& s : sys->singular)
+      out << "  singular set: " << s.what << " " << s.expression << " vanishes at " << s.where() << "\n";
     if (!sys->maggi_closed.empty()) {
       out << "  kinematics (20):\n";
       for (int i = 0; i < sys->n; ++i) out << "    " << qn[i] << "' = " << plain(sys->qd_closed[i], *sys) << "\n";

@@ -460,7 +460,7 @@ std::string emit_header(const ModelSpec& spec, const MaggiSystem& sys, const Ker
   std::vector<std::string> singular;
   for (const auto& s : sys.singular) {
     CppPrinter p([](const symbol& x) { return x.get_name(); });
-    singular.push_back(fmt::format("{} vanishes where {} = 0", s.what, p.print(s.expression)));
+    singular.push_back(fmt::format("{} {} vanishes at {}", s.what, p.print(s.expression), s.where()));
   }
   std::map<std::string, std::string> v = {
       {"TITLE", fmt::format("{}: equations of motion and constraint reactions", spec.name)},
