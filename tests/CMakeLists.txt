@@ -41,7 +41,7 @@ add_library(maggi_emitted_models STATIC generated/emitted_models.cpp ${headers})
 target_include_directories(maggi_emitted_models PRIVATE ${MAGGI_GENERATED_DIR})
 target_link_libraries(maggi_emitted_models PRIVATE Eigen3::Eigen)
 target_compile_options(maggi_emitted_models PRIVATE ${MAGGI_STRICT_FLAGS} -O1)
-maggi_add_test(test_generated generated/test_generated.cpp generated/test_models.cpp support/routh_voss.cpp
+maggi_add_test(test_generated generated/test_generated.cpp generated/test_models.cpp generated/test_scaling.cpp support/routh_voss.cpp
   support/allocation_counter.cpp)
 target_link_libraries(test_generated PRIVATE maggi_emitted_models)
 

@@ -20,6 +20,8 @@ namespace maggi::test {
   EmittedModel {                                                                                                 \
     #NS, FILE, NS::n_coordinates, NS::n_constraints, NS::n_speeds,                                               \
         std::vector<std::string>(NS::state_names.begin(), NS::state_names.end()),                                \
+        std::vector<std::string>(NS::parameter_names.begin(), NS::parameter_names.end()),                        \
+        std::vector<std::string>(NS::input_names.begin(), NS::input_names.end()),                                \
         std::vector<double>(NS::parameter_defaults.begin(), NS::parameter_defaults.end()),                       \
         NS::n_inputs,                                                                                            \
         [](double t, const double* x, const double* p, const double* u, double* xd) {                            \
@@ -33,6 +35,9 @@ namespace maggi::test {
         },                                                                                                       \
         [](float t, const float* x, const float* p, const float* u, float* xd) {                                 \
           NS::rhs<float>(t, x, NS::parameters_from_array(p), NS::inputs_from_array(u), xd);                      \
+        },                                                                                                       \
+        [](long double t, const long double* x, const long double* p, const long double* u, long double* l) {    \
+          NS::reactions<long double>(t, x, NS::parameters_from_array(p), NS::inputs_from_array(u), l);           \
         },                                                                                                       \
         [](double t, const double* x, const double* p, const double* u) {                                        \
           return NS::kinetic_energy<double>(t, x, NS::parameters_from_array(p), NS::inputs_from_array(u));       \

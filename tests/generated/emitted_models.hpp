@@ -11,12 +11,15 @@ struct EmittedModel {
   std::string name, model_file;
   int n, m, k;
   std::vector<std::string> state_names;
+  std::vector<std::string> parameter_names, input_names;
   std::vector<double> parameter_defaults;
   int n_inputs;
   void (*rhs)(double t, const double* x, const double* p, const double* u, double* xdot);
   void (*reactions)(double t, const double* x, const double* p, const double* u, double* lambda);
   void (*rhs_long)(long double t, const long double* x, const long double* p, const long double* u, long double* xdot);
   void (*rhs_float)(float t, const float* x, const float* p, const float* u, float* xdot);
+  void (*reactions_long)(long double t, const long double* x, const long double* p, const long double* u,
+                         long double* lambda);
   double (*kinetic_energy)(double t, const double* x, const double* p, const double* u);
   void (*constraint_residuals)(double t, const double* x, const double* p, const double* u, double* r);
   void (*jacobian)(double t, const double* x, const double* p, const double* u, double* J);
