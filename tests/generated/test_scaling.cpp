@@ -6,13 +6,21 @@
 // so the double's relative rounding error must not depend on the units: a term that loses digits
 // at some scale (an absolute constant hidden in the code, a sum of terms whose ratio changes with
 // the units, overflow or underflow of an intermediate product) shows up here.
+// It found one: the null-space solve (templates/null_space_solve.hpp.in) took an orthonormal basis
+// in the coordinates' own units, which mixes lengths and angles; at length unit 1e6 it lost up to
+// 9 digits (diff_drive_ns 5.6e-7, rolling_disk_ns 1.4e-10, turntable_ball_ns 2.7e-11) or failed
+// its rank test (ntrailer_N4_ns: NaN). It now works in coordinates scaled by sqrt(M_ii); measured
+// worst errors over all models and units are now 1.2e-14 (rolling_disk), all others below 6e-15.
 #include <catch2/catch.hpp>
+
+#include <Eigen/Dense>
 
 #include <cctype>
 #include <cmath>
 #include <map>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "emitted_models.hpp"
@@ -116,20 +124,30 @@ struct Point {
 
 // A state on the model's range (the singular sets of the coordinates avoided, as in the
 // Routh-Voss test), parameters the perturbed defaults, inputs of order one, all dimensionless.
-Point dimensionless_point(const EmittedModel& M, Draw& d) {
+// `base` is the model's name without the formulation suffix _ns.
+Point dimensionless_point(const EmittedModel& M, const std::string& base, Draw& d) {
   Point pt{d(0, 2), std::vector<double>(M.n + M.k), M.parameter_defaults, std::vector<double>(M.n_inputs)};
   for (int i = 0; i < M.n; ++i) pt.x[i] = d(-3, 3);
-  if (M.name == "sled_dependent") pt.x[2] = d(-1.2, 1.2);  // cos(phi) = 0: its pivot
-  if (M.name == "turntable_ball" || M.name == "rolling_disk") pt.x[3] = d(-1.2, 1.2);  // cos = 0: Euler angles
-  if (M.name == "cartesian_pendulum") {  // on the circle x^2 + y^2 = l^2
+  if (base == "sled_dependent") pt.x[2] = d(-1.2, 1.2);  // cos(phi) = 0: its pivot
+  if (base == "turntable_ball" || base == "rolling_disk") pt.x[3] = d(-1.2, 1.2);  // cos = 0: Euler angles
+  if (base == "cartesian_pendulum") {  // on the circle x^2 + y^2 = l^2
     const double th = d(-M_PI, M_PI);
     pt.p[1] *= d(0.7, 1.4);
     pt.x[0] = pt.p[1] * std::sin(th), pt.x[1] = -pt.p[1] * std::cos(th);
   }
   for (int b = 0; b < M.k; ++b) pt.x[M.n + b] = d(-2, 2);
   for (int i = 0; i < int(pt.p.size()); ++i)
-    if (!(M.name == "cartesian_pendulum" && i == 1)) pt.p[i] *= d(0.7, 1.4);
+    if (!(base == "cartesian_pendulum" && i == 1)) pt.p[i] *= d(0.7, 1.4);
   for (auto& ui : pt.u) ui = d(-3, 3);
+  if (M.formulation_kind == "null_space" && M.m > 0) {
+    // speeds q' admissible: minus the least-squares misfit a^+ (a q' + a_t), as in test_null_space
+    std::vector<double> a(M.m * M.n), r(M.m);
+    M.constraint_matrix(pt.t, pt.x.data(), pt.p.data(), pt.u.data(), a.data());
+    M.constraint_residuals(pt.t, pt.x.data(), pt.p.data(), pt.u.data(), r.data());
+    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> A(a.data(), M.m, M.n);
+    const Eigen::VectorXd dq = A.completeOrthogonalDecomposition().solve(Eigen::Map<Eigen::VectorXd>(r.data(), M.m));
+    for (int i = 0; i < M.n; ++i) pt.x[M.n + i] -= dq(i);
+  }
   return pt;
 }
 
@@ -203,18 +221,29 @@ double covariance_error(const std::vector<long double>& scaled, const std::vecto
 
 TEST_CASE("parameters scaled over 1e-6 .. 1e6: double agrees with long double to 1e-12", "[generated][scaling]") {
   const double powers[] = {1e-6, 1e-3, 1.0, 1e3, 1e6};
+  // Each model in Maggi's formulation (its header's speeds) and in the null-space one (_ns, state [q, q']).
+  std::vector<std::pair<std::string, std::string>> models;
   for (const char* name : {"sled", "sled_dependent", "ntrailer_N4", "rolling_disk", "double_pendulum",
-                           "turntable_ball", "diff_drive", "cartesian_pendulum"}) {
-    const EmittedModel& M = emitted_model(name);
-    const Dimensions& D = dimensions().at(name);
+                           "turntable_ball", "diff_drive", "cartesian_pendulum"})
+    for (const char* suffix : {"", "_ns"}) models.emplace_back(name, suffix);
+  for (const auto& [name, suffix] : models) {
+    const EmittedModel& M = emitted_model(name + suffix);
+    Dimensions D = dimensions().at(name);
+    if (M.formulation_kind == "null_space") {  // the speeds are the coordinates' rates
+      D.state.resize(std::size_t(M.n));
+      for (int i = 0; i < M.n; ++i) {
+        const Dim q = dim(D.state[std::size_t(i)]);
+        D.state.push_back("M" + std::to_string(q.M) + "L" + std::to_string(q.L) + "T" + std::to_string(q.T - 1));
+      }
+    }
     REQUIRE(int(D.state.size()) == M.n + M.k);
     REQUIRE(int(D.reactions.size()) == M.m);
-    DYNAMIC_SECTION(name) {
+    DYNAMIC_SECTION(M.name) {
       Draw d;
       double worst_rhs = 0, worst_reactions = 0;
       std::string worst_at;
       for (int trial = 0; trial < 12; ++trial) {
-        const Point base = dimensionless_point(M, d);
+        const Point base = dimensionless_point(M, name, d);
         const Evaluation at_one = evaluate(M, base);
         for (double mass : powers)
           for (double length : powers)
@@ -223,7 +252,7 @@ TEST_CASE("parameters scaled over 1e-6 .. 1e6: double agrees with long double to
               const Scaled s = in_units(M, D, base, U);
               const Evaluation e = evaluate(M, s.pt);
               std::ostringstream where;
-              where << name << " trial " << trial << ", units mass " << mass << ", length " << length << ", time "
+              where << M.name << " trial " << trial << ", units mass " << mass << ", length " << length << ", time "
                     << time;
               INFO(where.str());
               // The scaled inputs are rounded to double, a relative change of 1e-16 that the
@@ -243,7 +272,7 @@ TEST_CASE("parameters scaled over 1e-6 .. 1e6: double agrees with long double to
               }
             }
       }
-      WARN(name << ": worst relative error rhs " << worst_rhs << " (" << worst_at << "), reactions "
+      WARN(M.name << ": worst relative error rhs " << worst_rhs << " (" << worst_at << "), reactions "
                 << worst_reactions);
     }
   }
