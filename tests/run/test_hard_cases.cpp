@@ -63,7 +63,7 @@ TEST_CASE("sled_long: the free sleigh spirals for 10^4 time units with energy dr
   // The scene is not a straight run: still turning (w(t_end) ~ 0.13) after over 1000 turns.
   CHECK(turns > 1000);
   CHECK(tr.row(tr.t.size() - 1)[4] > 0.05);
-  // The path stays on the closed form's (measured 1.1e-9 with dopri5 at rtol 1e-12: the phase
+  // The path stays on the closed form's (measured 1.1-2.7e-9 with dopri5 at rtol 1e-12: the phase
   // error grows over 10^4 units); 1e-8 on a spiral of radius up to 10.
   CHECK(path < 1e-8);
   WARN("sled_long (" << name_of(rs.method) << "): " << st.steps << " steps, " << st.rhs_evals
@@ -139,14 +139,16 @@ TEST_CASE("rolling_disk_long: the disk wobbles nearly upright for 10^4 time unit
   REQUIRE(rs.rtol == 1e-12);
   Trajectory<double> tr;
   const RunStats st = integrate(pb, rs, tr);
-  // E = T + V, V = m g r cos(theta): the height of the centre r cos(theta) (models/rolling_disk.yaml)
+  // E = T + V: T from the header's kernel, V = m g r cos(theta) (the centre's height r cos(theta),
+  // models/rolling_disk.yaml) from the state, independently of the header's potential_energy.
   const auto par = [&](const char* n) { return pb.p[std::size_t(model->index_of_parameter(n))]; };
   const int theta = model->index_of_state("theta"), psi = model->index_of_state("psi");
-  std::vector<double> E = energies(pb, tr);
+  std::vector<double> E(tr.t.size());
   double lean_min = 1, lean_max = -1;
   for (std::size_t r = 0; r < E.size(); ++r) {
     const double th = tr.row(r)[theta];
-    E[r] += par("m") * par("g") * par("r") * std::cos(th);
+    E[r] = model->f64.kinetic_energy(tr.t[r], tr.row(r), pb.p.data(), pb.u.data()) +
+           par("m") * par("g") * par("r") * std::cos(th);
     lean_min = std::min(lean_min, th), lean_max = std::max(lean_max, th);
   }
   const double drift = relative_drift(E);
