@@ -16,8 +16,9 @@ bodies:
     inertia: ["m*r^2/4", "m*r^2/2", "m*r^2/4"]
     position: ["x + r*sin(psi)*sin(theta)", "y - r*cos(psi)*sin(theta)", "r*cos(theta)"]
     orientation: [{body_z: psi}, {body_x: theta}, {body_y: phi}]
-forces:
-  - {body: disk, force: [0, 0, "-m*g"]}
+# gravity through its potential (the centre's height r cos(theta)), so that the header's
+# potential_energy and the runtime's energy T + V see it
+potential_energy: "m*g*r*cos(theta)"
 rolling:
   - {names: [roll_x, roll_y], body: disk, contact: [x, y, 0], directions: [[1, 0, 0], [0, 1, 0]]}
 quasi_velocities:

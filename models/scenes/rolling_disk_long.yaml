@@ -6,7 +6,7 @@
 # rad/s, amplitude 0.0075 rad) about that steady motion while the heading precesses: 209 turns in
 # 10^4 time units, the lean staying in [0.0425, 0.0575]. Rolling without slipping does no work:
 # E = T + V with V = m g r cos(theta) is conserved (T alone is not: it trades with V as the disk
-# wobbles; the test adds V from the state).
+# wobbles); the CSV's energy column is T + V.
 # Measured (tests/run/test_hard_cases.cpp, `maggi-gen simulate models/scenes/rolling_disk_long.yaml
 # -o disk.csv`), rtol 1e-12: rkf78 431 k steps (10 k rejected), 5.7 M rhs, ~0.7-1.3 s, relative
 # drift of T + V 4.7e-13 (the nutation needs the steps: ~25 per period). bulirsch_stoer: 5.7 M rhs,

@@ -401,7 +401,7 @@ bool speeds_from_velocities(const Scene& sc, const CompiledModel& m, const Probl
   // the constraints by construction (Maggi's quasi-velocities) these rows vanish; with the q'
   // themselves as speeds (null space) they complete rates not given and reject inconsistent ones.
   const int nc = m.n_constraints;
-  std::vector<double> res0(std::size_t(nc)), res(std::size_t(nc));
+  std::vector<double> res0(static_cast<std::size_t>(nc)), res(static_cast<std::size_t>(nc));
   k.constraint_residuals(t0, x.data(), pb.p.data(), pb.u.data(), res0.data());
   const Eigen::Index nr = Eigen::Index(rows.size()) + nc;
   Eigen::MatrixXd K(nr, ns);

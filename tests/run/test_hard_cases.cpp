@@ -55,14 +55,14 @@ TEST_CASE("sled_long: the free sleigh spirals for 10^4 time units with energy dr
   INFO(why);
   REQUIRE(ref.kind.rfind("analytic free_sled", 0) == 0);
   const double path = max_error_from(tr, ref, 0);
-  const double turns = tr.row(tr.t.size() - 1)[2] / (2 * M_PI);
+  const double turns = tr.row(tr.t.size() - 1)[pb.model->index_of_state("phi")] / (2 * M_PI);
   INFO(name_of(rs.method) << ": " << st.steps << " steps, " << st.rhs_evals << " rhs, relative energy drift "
                           << drift << ", max |x - closed form| " << path << ", " << turns << " turns");
   // The issue's bound.
   CHECK(drift < 1e-8);
   // The scene is not a straight run: still turning (w(t_end) ~ 0.13) after over 1000 turns.
   CHECK(turns > 1000);
-  CHECK(tr.row(tr.t.size() - 1)[4] > 0.05);
+  CHECK(tr.row(tr.t.size() - 1)[pb.model->index_of_state("w")] > 0.05);
   // The path stays on the closed form's (measured 1.1-2.7e-9 with dopri5 at rtol 1e-12: the phase
   // error grows over 10^4 units); 1e-8 on a spiral of radius up to 10.
   CHECK(path < 1e-8);
@@ -152,6 +152,11 @@ TEST_CASE("rolling_disk_long: the disk wobbles nearly upright for 10^4 time unit
     lean_min = std::min(lean_min, th), lean_max = std::max(lean_max, th);
   }
   const double drift = relative_drift(E);
+  // the runtime's energy (CSV column `energy`, the header's T + potential_energy) is the same E
+  const std::vector<double> reported = energies(pb, tr);
+  double mismatch = 0;
+  for (std::size_t r = 0; r < E.size(); ++r) mismatch = std::max(mismatch, std::abs(reported[r] - E[r]));
+  CHECK(mismatch < 1e-12 * std::abs(E.front()));  // two evaluations of ~20 terms of size ~5
   const double turns = std::abs(tr.row(tr.t.size() - 1)[psi]) / (2 * M_PI);
   WARN("rolling_disk_long (" << name_of(rs.method) << "): " << st.steps << " steps, " << st.rhs_evals
                              << " rhs, relative drift of T + V " << drift << ", lean in [" << lean_min << ", "
