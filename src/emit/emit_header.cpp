@@ -228,12 +228,7 @@ class HeaderWriter {
                     "// the range part of E - Q at the accelerations of rhs.\n",
                     "[[maybe_unused]] Scalar* lambda_", tail);
     }
-    {
-      begin(ks.kinematics);
-      std::string tail;
-      for (int i = 0; i < n; ++i) tail += fmt::format("  qdot_[{}] = {};\n", i, cpp_.print(ks.kinematics.outputs[i]));
-      s += function(ks.kinematics, "kinematics", "// q': the state's speeds.\n", "Scalar* qdot_", tail);
-    }
+    s += outputs_function(ks.kinematics, "kinematics", "// q': the state's speeds.\n", "qdot_");
     return s;
   }
 
@@ -315,12 +310,7 @@ class HeaderWriter {
                     "// The constraint reactions lambda_k (Eq. 50), with Q^(r)_i = sum_k lambda_k a^k_i (Eq. 16).\n",
                     "[[maybe_unused]] Scalar* lambda_", tail);
     }
-    {
-      begin(ks.kinematics);
-      std::string tail;
-      for (int i = 0; i < n; ++i) tail += fmt::format("  qdot_[{}] = {};\n", i, cpp_.print(ks.kinematics.outputs[i]));
-      s += function(ks.kinematics, "kinematics", "// q' = A w + A_{n+1} (Eq. 20).\n", "Scalar* qdot_", tail);
-    }
+    s += outputs_function(ks.kinematics, "kinematics", "// q' = A w + A_{n+1} (Eq. 20).\n", "qdot_");
     return s;
   }
 

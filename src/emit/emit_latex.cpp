@@ -80,20 +80,26 @@ std::string broken(const Tex& tex, const ex& e) {
   return s;
 }
 
+// A matrix too wide to set: its nonzero entries a^r_q, one per line.
+std::string entries_tex(const Tex& tex, const std::vector<symbol>& q, const matrix& a) {
+  std::string s = "\\begin{align*}\n", sep;
+  for (unsigned r = 0; r < a.rows(); ++r)
+    for (unsigned c = 0; c < a.cols(); ++c)
+      if (!a(r, c).is_zero()) {
+        s += sep + fmt::format("a^{{{}}}_{{{}}} &= {}", r + 1, tex.name(q[c]), tex(a(r, c)));
+        sep = " \\\\\n";
+      }
+  return s + "\n\\end{align*}\n";
+}
+
 // The null-space formulation: the constraint rows as given and how the emitted code solves
 // (no completion, no symbolic inverse).
 std::string null_space_tex(const Tex& tex, const MaggiSystem& sys) {
   std::string s = "% Eq. (4)\n\\paragraph{Constraint rows, Eq. (4)} $\\mathbf{a}\\,\\dot q + a_{n+1} = 0$ with\n";
-  if (sys.n > 8 || sys.m == 0) {
-    s += "\\begin{align*}\n";
-    std::string sep;
-    for (int r = 0; r < sys.m; ++r)
-      for (int c = 0; c < sys.n; ++c)
-        if (!sys.rows(r, c).is_zero()) {
-          s += sep + fmt::format("a^{{{}}}_{{{}}} &= {}", r + 1, tex.name(sys.q[c]), tex(sys.rows(r, c)));
-          sep = " \\\\\n";
-        }
-    s += (sep.empty() ? "&\\text{(no constraints)}" : "") + std::string("\n\\end{align*}\n\n");
+  if (sys.m == 0) {
+    s += "\\begin{align*}\n&\\text{(no constraints)}\n\\end{align*}\n\n";
+  } else if (sys.n > 8) {
+    s += entries_tex(tex, sys.q, sys.rows) + "\n";
   } else {
     s += "\\[\n\\mathbf{a} = " + matrix_tex(tex, sys.rows) + "\n\\]\n\n";
   }
@@ -136,16 +142,7 @@ std::string emit_latex(const ModelSpec& spec, const MaggiSystem& sys, bool docum
     s += "% Eq. (19)\n\\paragraph{Constraint matrix completed with quasi-velocities, Eq. (19)}\n";
     s += "Rows $1..m$ are the constraints ($\\omega^k = 0$), the others the independent speeds.\n";
     if (sys.n > 8) {
-      // too wide for a matrix: its nonzero entries
-      s += "\\begin{align*}\n";
-      std::string sep;
-      for (int r = 0; r < sys.n; ++r)
-        for (int c = 0; c < sys.n; ++c)
-          if (!sys.a(r, c).is_zero()) {
-            s += sep + fmt::format("a^{{{}}}_{{{}}} &= {}", r + 1, tex.name(sys.q[c]), tex(sys.a(r, c)));
-            sep = " \\\\\n";
-          }
-      s += "\n\\end{align*}\n";
+      s += entries_tex(tex, sys.q, sys.a);
     } else {
     s += "\\[\n\\mathbf{a} = " + matrix_tex(tex, sys.a);
     bool any_t = false;
