@@ -182,7 +182,8 @@ int run_pipeline(const Options& opt, std::ostream& out, Diagnostics& diags) {
       out << "  effects: " << names(sp.enabled) << "\n";
     }
     if (sys->singular.empty()) out << "  singular sets: none\n";
-    for (const auto& s : sys->singular) out << "  singular set: " << s.what << " vanishes where " << s.expression << " = 0\n";
+    for (const auto& s : sys->singular)
+      out << "  singular set: " << s.what << " " << s.expression << " vanishes at " << s.where() << "\n";
     if (!sys->maggi_closed.empty()) {
       out << "  kinematics (20):\n";
       for (int i = 0; i < sys->n; ++i) out << "    " << qn[i] << "' = " << plain(sys->qd_closed[i], *sys) << "\n";
