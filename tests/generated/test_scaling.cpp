@@ -99,8 +99,11 @@ const std::map<std::string, Dimensions>& dimensions() {
                            {},
                            {"L", "L", "1", "1", "1", "T-1", "T-1", "T-1"},
                            {"MLT-2", "MLT-2"}};
+    // and the effects' (rolling_resistance, drag, slope): g, the slope alpha, Crr, the smoothing
+    // speeds we (of a wheel) and ve, the air density rho and the drag area CdA
     t["diff_drive"] = {{{"mc", "M"}, {"Ic", "ML2"}, {"d", "L"}, {"mw", "M"}, {"Ja", "ML2"}, {"Jd", "ML2"},
-                        {"r", "L"}, {"b", "L"}},
+                        {"r", "L"}, {"b", "L"}, {"g", "LT-2"}, {"alpha", "1"}, {"Crr", "1"}, {"we", "T-1"},
+                        {"rho", "ML-3"}, {"CdA", "L2"}, {"ve", "LT-1"}},
                        {{"tau_R", "ML2T-2"}, {"tau_L", "ML2T-2"}},
                        {"L", "L", "1", "1", "1", "LT-1", "T-1"},
                        {"MLT-2", "MLT-2", "MLT-2"}};

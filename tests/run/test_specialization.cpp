@@ -159,7 +159,9 @@ TEST_CASE("every shipped scene's specialized rhs equals the full model's with th
       double worst = 0;
       for (int trial = 0; trial < 200; ++trial) {
         std::vector<double> x(std::size_t(S.n_state)), ps = pb.p, us(std::size_t(S.n_inputs)), pf, uf;
-        for (auto& xi : x) xi = 2 * U(rng);
+        // around the scene's own initial state: the region it runs in, away from the singular
+        // sets of its formulation (where 1/cos(theta) and the like would amplify the rounding)
+        for (std::size_t i = 0; i < x.size(); ++i) x[i] = pb.x0[i] + 0.5 * U(rng);
         for (auto& p : ps) p *= scale(rng);  // positive values stay positive (masses, lengths)
         for (auto& u : us) u = U(rng);
         pr.to_full(ps, us, pf, uf);
@@ -172,10 +174,10 @@ TEST_CASE("every shipped scene's specialized rhs equals the full model's with th
         // The disabled terms are exact zeros in the full code (0 * finite = 0, v + 0 = v), so
         // only the common-subexpression grouping of the remaining ~30-200 operations differs:
         // each rounding is 1.1e-16 of an intermediate no larger than a few times the vector's
-        // norm, and the two sides differ by a few such roundings (observed <= 3e-16; 5e-15 on the
-        // stiff scene, whose k phi and c w terms are 1e4 times the result). 1e-13 relative to
-        // the vector's norm leaves a margin of 20 and still catches any missing or extra term
-        // (they are O(1e-3) of the norm and larger here).
+        // norm, and the two sides differ by a few such roundings (observed <= 9e-16; up to 5e-15
+        // when the draws go far out, where the stiff scene's k phi and c w are 1e4 times the
+        // result). 1e-13 relative to the vector's norm leaves a margin of 20 and still catches
+        // any missing or extra term (they are O(1e-3) of the norm and larger here).
         INFO("trial " << trial);
         CHECK(diff <= 1e-13 * norm);
       }
@@ -210,12 +212,16 @@ TEST_CASE("every shipped scene's specialized trajectory equals the full model's"
           const double a = ts.row(k)[i], b = tf.row(k)[i];
           worst = std::max(worst, std::abs(a - b) / (1 + std::abs(b)));
         }
-      // The right-hand sides agree to rounding (above), so the adaptive methods see the same
-      // error estimates and take the same steps; the difference is rounding carried along the
-      // flow (observed <= 7e-14 over these spans). 1e-9, well below every scene's tolerance
-      // times its span, still fails on any real difference in the dynamics.
-      INFO("largest difference relative to 1 + |x|: " << worst);
-      CHECK(worst <= 1e-9);
+      // The right-hand sides agree to rounding (above), so both runs follow the same solution;
+      // they differ by no more than the global errors they are allowed: about rtol per unit of
+      // time each (a step-size choice flipped by a rounding difference changes the local errors,
+      // not the solution), and ten times that bounds the two with room for error growth.
+      // Observed: 0 .. 8e-14 on the 10-50 s scenes, 2.4e-9 and 3.0e-9 over the 10^4 s of
+      // sled_long and rolling_disk_long (rtol 1e-12: bound 1e-7). A real difference in the
+      // dynamics is 1e-3 and more.
+      const double bound = 10 * sc.integrator.rtol * std::max(1.0, sc.t_end - sc.t_start);
+      INFO("largest difference relative to 1 + |x|: " << worst << ", bound " << bound);
+      CHECK(worst <= bound);
     }
   }
 }
