@@ -117,9 +117,12 @@ bool write_atomically(const std::string& path, const std::string& text, std::str
 int run_pipeline(const Options& opt, std::ostream& out, Diagnostics& diags) {
   auto t0 = Clock::now();
   std::optional<SceneRequest> request;
+  std::string formulation = opt.formulation;
   if (!opt.scene.empty()) {
     request = load_scene_request(opt.scene, diags);
     if (!request) return kModelError;
+    // the scene's formulation (default auto), as simulate takes it, unless --formulation says otherwise
+    if (opt.formulation.empty()) formulation = request->formulation.empty() ? "auto" : request->formulation;
     namespace fs = std::filesystem;
     std::error_code ec;
     if (!request->model_file.empty() && !fs::equivalent(request->model_file, opt.model, ec))
@@ -150,7 +153,7 @@ int run_pipeline(const Options& opt, std::ostream& out, Diagnostics& diags) {
   auto t1 = Clock::now();
   std::optional<MaggiSystem> sys;
   try {
-    sys = derive_as(*spec, opt.formulation, diags);
+    sys = derive_as(*spec, formulation, diags);
   } catch (const std::exception& e) {
     diags.error({opt.model, 0, 0}, std::string("derivation failed: ") + e.what(),
                 "this is a bug in maggi-gen if the model file is valid; please report it with the model");

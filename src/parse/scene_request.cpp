@@ -25,7 +25,7 @@ bool is_number(const std::string& s) {
 }  // namespace
 
 std::string SceneRequest::fingerprint() const {
-  std::string s = "scene=" + scene_file + ";effects=";
+  std::string s = "scene=" + scene_file + ";formulation=" + formulation + ";effects=";
   if (all_effects) s += "*";
   for (const auto& e : effects) s += e.name + ",";
   s += ";fixed=";
@@ -43,6 +43,8 @@ bool read_scene_request(const YAML::Node& root, const std::string& path, SceneRe
     const YAML::Node& v = kv.second;
     if (key == "model" && v.IsScalar()) {
       out.model_file = (std::filesystem::path(path).parent_path() / v.Scalar()).lexically_normal().string();
+    } else if (key == "formulation" && v.IsScalar()) {
+      out.formulation = v.Scalar();
     } else if (key == "effects") {
       out.effects_at = at(path, kv.first);
       out.all_effects = false;

@@ -30,6 +30,7 @@ struct SceneRequest {
   std::vector<Fixed> fixed;
   SourceLoc fixed_at;
   OutputSelection outputs{true, false, false, false};  // a scene without `outputs:` wants the state
+  std::string formulation;  // the scene's `formulation:` as written (checked by src/run), "" if none
   SourceLoc outputs_at;
 
   // Everything above that changes the emitted text, as one string (for cache keys).
