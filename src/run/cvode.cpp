@@ -1,6 +1,7 @@
 #include "run/cvode.hpp"
 #include "run/singular_monitor.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <memory>
@@ -8,6 +9,7 @@
 #include <vector>
 
 #include <cvode/cvode.h>
+#include <cvode/cvode_proj.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_dense.h>
@@ -26,6 +28,8 @@ struct CvodeUser {
   const Kernels<double>& k;
   std::vector<double> p, u, jac;  // jac: the emitted row-major d(xdot)/dx
   RunStats& stats;
+  Stabilizer<double>& stab;
+  std::vector<double> projected;  // projection workspace (n_state)
   std::string last_error;
 };
 
@@ -34,6 +38,7 @@ int cv_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* data) {
   ++c.stats.rhs_evals;
   c.pb.update_inputs(t, c.u.data());
   c.k.rhs(t, N_VGetArrayPointer(y), c.p.data(), c.u.data(), N_VGetArrayPointer(ydot));
+  c.stab.correct_rhs(t, N_VGetArrayPointer(y), c.u.data(), N_VGetArrayPointer(ydot));
   const double* f = N_VGetArrayPointer(ydot);
   for (sunindextype i = 0, n = N_VGetLength(ydot); i < n; ++i)
     if (!std::isfinite(f[i])) return 1;  // recoverable: CVODE retries with a smaller step
@@ -48,10 +53,31 @@ int cv_jac(sunrealtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix J, void* data, 
   const sunindextype n = SUNDenseMatrix_Rows(J);
   c.pb.update_inputs(t, c.u.data());
   c.k.jacobian(t, N_VGetArrayPointer(y), c.p.data(), c.u.data(), c.jac.data());
+  c.stab.correct_jacobian(t, N_VGetArrayPointer(y), c.u.data(), c.jac.data());
   for (sunindextype j = 0; j < n; ++j) {
     double* col = SUNDenseMatrix_Column(J, j);
     for (sunindextype i = 0; i < n; ++i) col[i] = c.jac[std::size_t(i * n + j)];
   }
+  return 0;
+}
+
+// CVODE's projection (after the nonlinear solve, before the error test): corr = P(ycur) - ycur
+// with our projection P (Gauss-Newton to rounding level, so epsProj, CVODE's tolerance for an
+// iterative projection, is met whatever it is), and err projected onto the tangent space.
+int cv_project(sunrealtype t, N_Vector ycur, N_Vector corr, sunrealtype /*epsProj*/, N_Vector err, void* data) {
+  auto& c = *static_cast<CvodeUser*>(data);
+  const double* y = N_VGetArrayPointer(ycur);
+  const sunindextype n = N_VGetLength(ycur);
+  std::copy(y, y + n, c.projected.begin());
+  try {
+    c.stab.project(t, c.projected.data());
+    if (err) c.stab.project_tangent(t, c.projected.data(), N_VGetArrayPointer(err));
+  } catch (const IntegrationError& e) {
+    c.last_error = e.what();
+    return 1;  // recoverable: CVODE retries with a smaller step
+  }
+  double* d = N_VGetArrayPointer(corr);
+  for (sunindextype i = 0; i < n; ++i) d[i] = c.projected[std::size_t(i)] - y[i];
   return 0;
 }
 
@@ -81,14 +107,20 @@ void check(int flag, const char* call) {
 
 }  // namespace
 
-void integrate_cvode(const Problem& pb, const RunSettings& rs, Trajectory<double>& out, RunStats& stats) {
+void integrate_cvode(const Problem& pb, const RunSettings& rs, Trajectory<double>& out, RunStats& stats,
+                     Stabilizer<double>& stab) {
   const bool bdf = rs.method == Method::cvode_bdf;  // else Adams-Moulton, orders 1..12
   const int n = pb.model->n_state;
   const std::vector<double>& times = pb.times;
   if (rs.step > 0) throw IntegrationError(fmt::format("{} has no fixed-step mode", name_of(rs.method)), pb.t0());
 
+  if (stab.projection() && !bdf)
+    throw IntegrationError("cvode_adams cannot project onto the constraint manifold: SUNDIALS 6.4's projection "
+                           "(CVodeSetProjFn) supports BDF only; use cvode_bdf, an Odeint method, or "
+                           "stabilization: baumgarte",
+                           pb.t0());
   CvodeUser user{pb, pb.model->kernels<double>(), pb.p, pb.u, std::vector<double>(std::size_t(n) * std::size_t(n)),
-                 stats, {}};
+                 stats, stab, std::vector<double>(std::size_t(n)), {}};
   Sundials s;
   check(SUNContext_Create(nullptr, &s.ctx), "SUNContext_Create");
   s.y = N_VNew_Serial(n, s.ctx);
@@ -114,6 +146,7 @@ void integrate_cvode(const Problem& pb, const RunSettings& rs, Trajectory<double
   if (!s.A || !s.ls) throw IntegrationError("CVODE: dense matrix or solver allocation failed", pb.t0());
   check(CVodeSetLinearSolver(s.mem, s.ls, s.A), "CVodeSetLinearSolver");
   check(CVodeSetJacFn(s.mem, cv_jac), "CVodeSetJacFn");
+  if (stab.projection()) check(CVodeSetProjFn(s.mem, cv_project), "CVodeSetProjFn");
 
   out.n_state = n;
   out.t.resize(times.size());
@@ -129,6 +162,8 @@ void integrate_cvode(const Problem& pb, const RunSettings& rs, Trajectory<double
                                            "(unstable step size or a singular model)", t),
                                t);
     }
+    // CVODE's interpolant between projected steps is only as close to the manifold as its error
+    if (stab.projection()) stab.project(t, r);
     singular.check(t, r);
     if (rs.progress) rs.progress(t);
   };

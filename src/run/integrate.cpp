@@ -1,6 +1,7 @@
 #include "run/integrate.hpp"
 #include "run/cvode.hpp"
 #include "run/singular_monitor.hpp"
+#include "run/stabilization.hpp"
 
 #ifndef BOOST_UBLAS_NDEBUG
 #define BOOST_UBLAS_NDEBUG 1
@@ -25,23 +26,26 @@ namespace ublas = boost::numeric::ublas;
 
 namespace {
 
-// The model's kernels with this run's parameters and inputs, counting evaluations.
+// The model's kernels with this run's parameters and inputs, counting evaluations; with
+// Baumgarte stabilization the rhs and its Jacobian carry the stabilizing terms.
 template <class S> struct Evaluator {
   const Problem& pb;
   const Kernels<S>& k;
   std::vector<S> p, u;
   std::vector<S> fa, fb;  // workspace for df/dt
   RunStats& stats;
+  Stabilizer<S>& stab;
 
-  Evaluator(const Problem& problem, RunStats& s)
+  Evaluator(const Problem& problem, RunStats& s, Stabilizer<S>& st)
       : pb(problem), k(problem.model->kernels<S>()), p(problem.p.begin(), problem.p.end()),
         u(problem.u.begin(), problem.u.end()), fa(std::size_t(problem.model->n_state)),
-        fb(fa.size()), stats(s) {}
+        fb(fa.size()), stats(s), stab(st) {}
 
   void f(S t, const S* x, S* xdot) {
     ++stats.rhs_evals;
     pb.update_inputs(t, u.data());
     k.rhs(t, x, p.data(), u.data(), xdot);
+    stab.correct_rhs(t, x, u.data(), xdot);
   }
   // J = d(xdot)/dx (row-major, the emitted analytic Jacobian); dfdt by central differences
   // unless the problem is autonomous
@@ -50,6 +54,7 @@ template <class S> struct Evaluator {
     const int n = pb.model->n_state;
     pb.update_inputs(t, u.data());
     k.jacobian(t, x, p.data(), u.data(), J);
+    stab.correct_jacobian(t, x, u.data(), J);
     if (pb.autonomous) {
       std::fill(dfdt, dfdt + n, S(0));
       return;
@@ -138,26 +143,37 @@ S initial_step(Sys& sys, const State& x0, S t0, S t_end, const RunSettings& rs) 
   return std::min({S(100) * h0, h1, t_end - t0});
 }
 
-// Fixed steps: each output interval cut into equal steps no longer than rs.step.
+// Fixed steps: each output interval cut into equal steps no longer than rs.step; with projection,
+// each step's end state is projected onto the constraint manifold (a one-step method needs no
+// restart after it).
 template <class S, class Stepper, class Sys, class State>
 void run_fixed(Stepper& st, Sys sys, State& x, const std::vector<S>& times, Recorder<S>& rec,
-               RunStats& stats, const RunSettings& rs) {
+               RunStats& stats, const RunSettings& rs, Stabilizer<S>& stab) {
   rec(x, times[0]);
   for (std::size_t k = 1; k < times.size(); ++k) {
     const S a = times[k - 1], len = times[k] - a;
     const long n = std::max(1L, long(std::ceil(double(len / S(rs.step)) - 1e-9)));
     const S h = len / S(n);
-    for (long j = 0; j < n; ++j) st.do_step(sys, x, a + S(j) * h, h);
+    for (long j = 0; j < n; ++j) {
+      st.do_step(sys, x, a + S(j) * h, h);
+      if (stab.projection()) stab.project(j + 1 == n ? times[k] : a + S(j + 1) * h, &x[0]);
+    }
     stats.steps += n;
     check_steps(stats.steps, rs, double(times[k]));
     rec(x, times[k]);
   }
 }
 
-// Error-controlled steps that land on every output time.
-template <class S, class Stepper, class Sys, class State>
+// Error-controlled steps that land on every output time. With projection each accepted step is
+// projected; `restart` then drops what the stepper carries over from the unprojected state (the
+// FSAL derivative of controlled dopri5; the others recompute theirs in every try_step).
+struct NoRestart {
+  void operator()() const {}
+};
+template <class S, class Stepper, class Sys, class State, class Restart = NoRestart>
 void run_controlled(Stepper& st, Sys sys, State& x, const std::vector<S>& times, Recorder<S>& rec,
-                    RunStats& stats, const RunSettings& rs, S dt) {
+                    RunStats& stats, const RunSettings& rs, S dt, Stabilizer<S>& stab,
+                    Restart restart = {}) {
   stats.rejected = 0;
   S t = times[0];
   rec(x, t);
@@ -168,6 +184,7 @@ void run_controlled(Stepper& st, Sys sys, State& x, const std::vector<S>& times,
       S h = cut ? t_next - t : dt;
       if (st.try_step(sys, x, t, h) == odeint::success) {
         ++stats.steps;
+        if (stab.projection() && stab.project(t, &x[0])) restart();
         dt = cut ? std::max(dt, h) : h;
         check_steps(stats.steps, rs, double(t));
       } else {
@@ -183,20 +200,18 @@ void run_controlled(Stepper& st, Sys sys, State& x, const std::vector<S>& times,
 }
 
 // Dense output: free steps, states interpolated at the output times; the last step ends on t_end.
+// With projection: the outputs interpolated inside a step are projected (the interpolant is only
+// as close to the manifold as its own error), then the step's end state is, and the stepper is
+// re-initialized from it when that moved it (its interpolation data and FSAL derivative belong to
+// the unprojected state).
 template <class S, class Stepper, class Sys, class State>
 void run_dense(Stepper& st, Sys sys, State& x, const std::vector<S>& times, Recorder<S>& rec,
-               RunStats& stats, const RunSettings& rs, S dt) {
+               RunStats& stats, const RunSettings& rs, S dt, Stabilizer<S>& stab) {
   const S t_last = times.back();
   st.initialize(x, times[0], dt);
   rec(x, times[0]);
   std::size_t k = 1;
   while (k < times.size()) {
-    while (k < times.size() && times[k] <= st.current_time() + time_tolerance(times[k])) {
-      st.calc_state(times[k], x);
-      rec(x, times[k]);
-      ++k;
-    }
-    if (k == times.size()) break;
     if (st.current_time() + st.current_time_step() > t_last)
       st.initialize(st.current_state(), st.current_time(), t_last - st.current_time());
     st.do_step(sys);
@@ -205,12 +220,23 @@ void run_dense(Stepper& st, Sys sys, State& x, const std::vector<S>& times, Reco
     if (st.current_time_step() < time_tolerance(st.current_time()))
       throw IntegrationError(fmt::format("step size underflow at t = {:.6g}", double(st.current_time())),
                              double(st.current_time()));
+    while (k < times.size() && times[k] <= st.current_time() + time_tolerance(times[k])) {
+      st.calc_state(times[k], x);
+      if (stab.projection()) stab.project(times[k], &x[0]);
+      rec(x, times[k]);
+      ++k;
+    }
+    if (k < times.size() && stab.projection()) {
+      std::copy(st.current_state().begin(), st.current_state().end(), x.begin());
+      if (stab.project(st.current_time(), &x[0])) st.initialize(x, st.current_time(), st.current_time_step());
+    }
   }
 }
 
 template <class S, class State>
 void explicit_method(Evaluator<S>& ev, const RunSettings& rs, State& x, const std::vector<S>& times,
                      Recorder<S>& rec, RunStats& stats) {
+  Stabilizer<S>& stab = ev.stab;
   using Sys = OdeSystem<S, State>;
   Sys sys{&ev};
   const auto dt0 = [&] { return initial_step<S>(sys, x, times.front(), times.back(), rs); };
@@ -218,20 +244,20 @@ void explicit_method(Evaluator<S>& ev, const RunSettings& rs, State& x, const st
   switch (rs.method) {
     case Method::rk4: {
       odeint::runge_kutta4<State, S, State, S> st;
-      run_fixed(st, sys, x, times, rec, stats, rs);
+      run_fixed(st, sys, x, times, rec, stats, rs, stab);
       return;
     }
     case Method::dopri5: {
       using Dopri = odeint::runge_kutta_dopri5<State, S, State, S>;
       if (rs.step > 0) {
         Dopri st;
-        run_fixed(st, sys, x, times, rec, stats, rs);
+        run_fixed(st, sys, x, times, rec, stats, rs, stab);
       } else if (rs.dense) {
         auto st = odeint::make_dense_output(atol, rtol, Dopri());
-        run_dense(st, sys, x, times, rec, stats, rs, dt0());
+        run_dense(st, sys, x, times, rec, stats, rs, dt0(), stab);
       } else {
         auto st = odeint::make_controlled(atol, rtol, Dopri());
-        run_controlled(st, sys, x, times, rec, stats, rs, dt0());
+        run_controlled(st, sys, x, times, rec, stats, rs, dt0(), stab, [&st] { st.reset(); });
       }
       return;
     }
@@ -239,10 +265,10 @@ void explicit_method(Evaluator<S>& ev, const RunSettings& rs, State& x, const st
       using Rkf = odeint::runge_kutta_fehlberg78<State, S, State, S>;
       if (rs.step > 0) {
         Rkf st;
-        run_fixed(st, sys, x, times, rec, stats, rs);
+        run_fixed(st, sys, x, times, rec, stats, rs, stab);
       } else {
         auto st = odeint::make_controlled(atol, rtol, Rkf());
-        run_controlled(st, sys, x, times, rec, stats, rs, dt0());
+        run_controlled(st, sys, x, times, rec, stats, rs, dt0(), stab);
       }
       return;
     }
@@ -251,10 +277,10 @@ void explicit_method(Evaluator<S>& ev, const RunSettings& rs, State& x, const st
       if (rs.dense) {
         // control_interpolation: the error of the dense-output polynomial is controlled too
         odeint::bulirsch_stoer_dense_out<State, S, State, S> st(atol, rtol, S(1), S(1), S(0), true);
-        run_dense(st, sys, x, times, rec, stats, rs, dt0());
+        run_dense(st, sys, x, times, rec, stats, rs, dt0(), stab);
       } else {
         odeint::bulirsch_stoer<State, S, State, S> st(atol, rtol);
-        run_controlled(st, sys, x, times, rec, stats, rs, dt0());
+        run_controlled(st, sys, x, times, rec, stats, rs, dt0(), stab);
       }
       return;
     }
@@ -268,23 +294,24 @@ template <class S>
 void rosenbrock_method(Evaluator<S>& ev, const RunSettings& rs, ublas::vector<S>& x,
                        const std::vector<S>& times, Recorder<S>& rec, RunStats& stats) {
   using State = ublas::vector<S>;
+  Stabilizer<S>& stab = ev.stab;
   OdeSystem<S, State> sys{&ev};
   auto system = std::make_pair(sys, OdeJacobian<S>{&ev});
   const S atol = S(rs.atol), rtol = S(rs.rtol);
   using Ros = odeint::rosenbrock4<S>;
   if (rs.step > 0) {
     Ros st;
-    run_fixed(st, system, x, times, rec, stats, rs);
+    run_fixed(st, system, x, times, rec, stats, rs, stab);
     return;
   }
   const S dt = initial_step<S>(sys, x, times.front(), times.back(), rs);
   if (rs.dense) {
     odeint::rosenbrock4_dense_output<odeint::rosenbrock4_controller<Ros>> st(
         odeint::rosenbrock4_controller<Ros>(atol, rtol));
-    run_dense(st, system, x, times, rec, stats, rs, dt);
+    run_dense(st, system, x, times, rec, stats, rs, dt, stab);
   } else {
     odeint::rosenbrock4_controller<Ros> st(atol, rtol);
-    run_controlled(st, system, x, times, rec, stats, rs, dt);
+    run_controlled(st, system, x, times, rec, stats, rs, dt, stab);
   }
 }
 
@@ -300,7 +327,8 @@ RunStats integrate(const Problem& pb, const RunSettings& rs, Trajectory<S>& out)
   // the grid and the initial state in S (the double values, so both precisions solve one problem)
   std::vector<S> times(pb.times.begin(), pb.times.end());
   RunStats stats;
-  Evaluator<S> ev(pb, stats);
+  Stabilizer<S> stab(pb, rs);
+  Evaluator<S> ev(pb, stats, stab);
   Recorder<S> rec{out, rs, SingularSetMonitor<S>(pb)};
   if (rs.method == Method::rk4 && !(rs.step > 0))
     throw IntegrationError("rk4 needs a fixed step size", pb.t0());
@@ -308,7 +336,7 @@ RunStats integrate(const Problem& pb, const RunSettings& rs, Trajectory<S>& out)
   const auto start = std::chrono::steady_clock::now();
   if (is_cvode(rs.method)) {
     if constexpr (std::is_same_v<S, double>)
-      integrate_cvode(pb, rs, out, stats);
+      integrate_cvode(pb, rs, out, stats, stab);
     else
       throw IntegrationError(fmt::format("{} runs in double only (SUNDIALS' realtype)", name_of(rs.method)),
                              pb.t0());
@@ -321,6 +349,8 @@ RunStats integrate(const Problem& pb, const RunSettings& rs, Trajectory<S>& out)
     explicit_method(ev, rs, x, times, rec, stats);
   }
   stats.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (stab.baumgarte()) stats.baumgarte_alpha = stab.alpha();
+  stats.projections = stab.projections(), stats.projection_iterations = stab.iterations();
   return stats;
 }
 

@@ -17,10 +17,20 @@ struct RunSettings {
   long max_steps = 20'000'000;
   bool dense = true;           // dopri5/rosenbrock4: dense output (else step onto each output time)
   std::function<void(double t)> progress;  // called at each output time; may be empty
+  // drift control (src/run/stabilization.hpp): Baumgarte terms in the rhs, or a projection onto
+  // the constraint manifold after each accepted step; alpha > 0 overrides the gain rule
+  Stabilization stabilization = Stabilization::none;
+  double baumgarte_alpha = 0;
 
   static RunSettings from(const IntegratorSpec& s) {
     RunSettings r;
     r.method = s.method, r.rtol = s.rtol, r.atol = s.atol, r.step = s.step, r.max_steps = s.max_steps;
+    return r;
+  }
+  // the scene's integrator and stabilization
+  static RunSettings from(const Scene& sc) {
+    RunSettings r = from(sc.integrator);
+    r.stabilization = sc.stabilization.method, r.baumgarte_alpha = sc.stabilization.alpha;
     return r;
   }
 };
@@ -31,6 +41,9 @@ struct RunStats {
   long rhs_evals = 0;
   long jacobian_evals = 0;
   double wall_s = 0;
+  double baumgarte_alpha = 0;     // the gain used (baumgarte runs)
+  long projections = 0;           // accepted steps (and dense outputs) whose state a projection moved
+  long projection_iterations = 0; // Gauss-Newton iterations on f among them
 };
 
 // States on the output grid: row k holds x(t[k]) (n_state values).

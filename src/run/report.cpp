@@ -78,21 +78,33 @@ template <class S> std::vector<double> energies(const Problem& pb, const Traject
   return e;
 }
 
-template <class S> double max_residual(const Problem& pb, const Trajectory<S>& tr) {
-  const int nc = pb.model->n_constraints;
-  if (nc == 0) return 0;
-  std::vector<S> p(pb.p.begin(), pb.p.end()), u(pb.u.begin(), pb.u.end()), r(static_cast<std::size_t>(nc)), w(r);
-  double worst = 0;
+template <class S> ResidualMaxima residual_maxima(const Problem& pb, const Trajectory<S>& tr) {
+  const CompiledModel& m = *pb.model;
+  const auto& k = m.kernels<S>();
+  ResidualMaxima worst;
+  if (m.n_constraints == 0) return worst;
+  std::vector<S> p(pb.p.begin(), pb.p.end()), u(pb.u.begin(), pb.u.end()), r(std::size_t(m.n_constraints)),
+      f(std::size_t(std::max(m.n_holonomic, 1)));
+  const bool positions = m.n_holonomic > 0 && k.position_residuals;
   for (std::size_t i = 0; i < tr.t.size(); ++i) {
     pb.update_inputs(tr.t[i], u.data());
-    constraint_residuals(pb, tr.t[i], tr.row(i), p.data(), u.data(), r.data(), w.data());
-    for (S v : r) worst = std::max(worst, double(std::abs(v)));
+    k.constraint_residuals(tr.t[i], tr.row(i), p.data(), u.data(), r.data());
+    for (S v : r) worst.velocity = std::max(worst.velocity, double(std::abs(v)));
+    if (!positions) continue;
+    k.position_residuals(tr.t[i], tr.row(i), p.data(), u.data(), f.data());
+    for (int j = 0; j < m.n_holonomic; ++j) worst.position = std::max(worst.position, double(std::abs(f[std::size_t(j)])));
   }
   return worst;
 }
 
+template <class S> double max_residual(const Problem& pb, const Trajectory<S>& tr) {
+  return residual_maxima(pb, tr).largest();
+}
+
 template std::vector<double> energies(const Problem&, const Trajectory<double>&);
 template std::vector<double> energies(const Problem&, const Trajectory<long double>&);
+template ResidualMaxima residual_maxima(const Problem&, const Trajectory<double>&);
+template ResidualMaxima residual_maxima(const Problem&, const Trajectory<long double>&);
 template double max_residual(const Problem&, const Trajectory<double>&);
 template double max_residual(const Problem&, const Trajectory<long double>&);
 

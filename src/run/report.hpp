@@ -26,8 +26,19 @@ struct Columns {
 
 Columns output_columns(const Problem& pb, const Trajectory<double>& tr, const Outputs& what);
 
-// Energy T + V and max |constraint residual| (above) along a trajectory (any precision).
+// Energy T + V along a trajectory (any precision).
 template <class S> std::vector<double> energies(const Problem& pb, const Trajectory<S>& tr);
+
+// The largest constraint residuals along a trajectory, by level: position = max |f_k(q,t)| over
+// the holonomic rows, velocity = max |a^k q' + a^k_t| over every row (holonomic rows in their
+// velocity form too). In the maggi/hadamard layouts q' = kinematics(x) satisfies the velocity rows
+// by construction, so there `velocity` is rounding; in the null space both levels drift.
+struct ResidualMaxima {
+  double position = 0, velocity = 0;
+  double largest() const { return position > velocity ? position : velocity; }
+};
+template <class S> ResidualMaxima residual_maxima(const Problem& pb, const Trajectory<S>& tr);
+// residual_maxima(...).largest()
 template <class S> double max_residual(const Problem& pb, const Trajectory<S>& tr);
 
 bool write_csv(const std::string& path, const Columns& c);

@@ -10,6 +10,7 @@
 #include "run/integrate.hpp"
 #include "run/report.hpp"
 #include "run/session.hpp"
+#include "run/stabilization.hpp"
 
 namespace maggi::run {
 
@@ -52,7 +53,7 @@ int simulate_main(int argc, char** argv) {
   Scene& sc = session->scene;
   Problem& pb = session->problem;
 
-  RunSettings rs = RunSettings::from(sc.integrator);
+  RunSettings rs = RunSettings::from(sc);
   if (!method.empty()) {
     auto m = method_from_name(method);
     if (!m) {
@@ -119,6 +120,11 @@ int simulate_main(int argc, char** argv) {
   fmt::print("  formulation {}{}\n", m.formulation_kind,
              sc.formulation == "auto" ? " (auto: the null space where the model's own form has a singular set)" : "");
   fmt::print("  method    {}\n", describe(rs));
+  if (rs.stabilization == Stabilization::baumgarte)
+    fmt::print("  drift     Baumgarte, alpha = {:g} /time ({})\n", st.baumgarte_alpha, gain_rule(rs));
+  else if (rs.stabilization == Stabilization::projection)
+    fmt::print("  drift     projection after each step: {} projections, {} Gauss-Newton iterations\n", st.projections,
+               st.projection_iterations);
   fmt::print("  span      t = {:g} .. {:g}, {} outputs\n", pb.t0(), pb.t_end(), tr.t.size());
   fmt::print("  work      {} steps{}, {} rhs evaluations, {} jacobians, {:.3f} ms\n", st.steps,
              st.rejected >= 0 ? fmt::format(" ({} rejected)", st.rejected) : "", st.rhs_evals,
@@ -126,7 +132,9 @@ int simulate_main(int argc, char** argv) {
   fmt::print("  final     {}\n", final_state);
   fmt::print("  energy    E = T + V: E(0) = {:.12g}, E(end) = {:.12g}, max |E - E(0)| = {:.3g}\n", E.front(), E.back(),
              drift);
-  fmt::print("  residual  max |constraint residual| = {:.3g}\n", max_residual(pb, tr));
+  const ResidualMaxima res = residual_maxima(pb, tr);
+  fmt::print("  residual  position level max |f(q,t)| = {}, velocity level max |a q' + a_t| = {:.3g}\n",
+             m.n_holonomic > 0 ? fmt::format("{:.3g}", res.position) : "- (no holonomic rows)", res.velocity);
   if (!csv_path.empty()) fmt::print("  wrote     {} ({} rows: {})\n", csv_path, cols.rows(), fmt::format("{}", fmt::join(cols.names, ",")));
   if (!plot_path.empty()) fmt::print("  wrote     {}\n", plot_path);
   return kOk;

@@ -102,6 +102,9 @@ std::vector<WorkPrecisionRow> sweep(const Scene& sc, const Problem& pb, const Re
   for (Method m : opt.methods) {
     for (RunSettings rs : settings_for(sc, m)) {
       rs.max_steps = sc.integrator.max_steps;
+      // the scene's drift control applies to every row (the reference, a tight long-double run,
+      // is left unstabilized: on the exact solution the corrections vanish)
+      rs.stabilization = sc.stabilization.method, rs.baumgarte_alpha = sc.stabilization.alpha;
       WorkPrecisionRow row;
       row.method = m, row.rtol = rs.step > 0 ? 0 : rs.rtol, row.atol = rs.step > 0 ? 0 : rs.atol;
       row.step = rs.step;

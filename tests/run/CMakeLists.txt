@@ -9,6 +9,7 @@ add_executable(test_run
   test_integrators.cpp
   test_commands.cpp
   test_formulations.cpp
+  test_stabilization.cpp
   ${PROJECT_SOURCE_DIR}/tests/support/allocation_counter.cpp)
 target_include_directories(test_run PRIVATE ${CATCH2_INCLUDE_DIR} ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(test_run PRIVATE maggi_run maggi_core fmt::fmt)
@@ -17,6 +18,6 @@ target_compile_definitions(test_run PRIVATE
   MAGGI_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}/maggi-cache")
 maggi_warnings(test_run)
 
-foreach(area time_function scene compile_cache contract integrators commands formulations)
+foreach(area time_function scene compile_cache contract integrators commands formulations stabilization)
   add_test(NAME run.${area} COMMAND test_run "[${area}]")
 endforeach()
