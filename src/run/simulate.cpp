@@ -120,7 +120,10 @@ int simulate_main(int argc, char** argv) {
   fmt::print("  formulation {}{}\n", m.formulation_kind,
              sc.formulation == "auto" ? " (auto: the null space where the model's own form has a singular set)" : "");
   fmt::print("  method    {}\n", describe(rs));
-  if (rs.stabilization == Stabilization::baumgarte)
+  const bool drifts = m.n_holonomic > 0 || (m.formulation_kind == "null_space" && m.n_constraints > 0);
+  if (rs.stabilization != Stabilization::none && !drifts)
+    fmt::print("  drift     nothing to stabilize: no holonomic rows, and this layout keeps the velocity rows by construction\n");
+  else if (rs.stabilization == Stabilization::baumgarte)
     fmt::print("  drift     Baumgarte, alpha = {:g} /time ({})\n", st.baumgarte_alpha, gain_rule(rs));
   else if (rs.stabilization == Stabilization::projection)
     fmt::print("  drift     projection after each step: {} projections, {} Gauss-Newton iterations\n", st.projections,

@@ -253,3 +253,23 @@ TEST_CASE("drift control allocates nothing per step", "[stabilization]") {
     }
   }
 }
+
+TEST_CASE("sled_turning (null space, velocity rows only): projection keeps them at rounding level", "[stabilization]") {
+  auto model = emitted_model("models/sled_dependent.yaml", maggi::HeaderOptions{"auto"});
+  REQUIRE(model->formulation_kind == "null_space");
+  REQUIRE(model->n_holonomic == 0);
+  Scene sc;
+  const Problem pb = bound_scene("models/scenes/sled_turning.yaml", model, &sc);
+  RunSettings rs = RunSettings::from(sc);
+  const Outcome free = run(pb, rs);
+  rs.stabilization = Stabilization::projection;
+  const Outcome proj = run(pb, rs);
+  INFO("velocity residual " << proj.residual.velocity << " vs " << free.residual.velocity << " free; energy drift "
+                            << proj.energy_drift << " vs " << free.energy_drift);
+  // measured 1.1e-16 vs 6.7e-11, energy drift 9.4e-14 vs 1.3e-10 relative
+  CHECK(proj.residual.velocity < 1e-14);
+  CHECK(free.residual.velocity > 1e3 * proj.residual.velocity);
+  CHECK(proj.energy_drift < 1e-12);
+  CHECK(proj.stats.projection_iterations == 0);  // no holonomic rows: no Gauss-Newton
+  CHECK(proj.stats.rhs_evals == free.stats.rhs_evals);  // the projection evaluates no rhs
+}
