@@ -228,12 +228,7 @@ class HeaderWriter {
                     "// the range part of E - Q at the accelerations of rhs.\n",
                     "[[maybe_unused]] Scalar* lambda_", tail);
     }
-    {
-      begin(ks.kinematics);
-      std::string tail;
-      for (int i = 0; i < n; ++i) tail += fmt::format("  qdot_[{}] = {};\n", i, cpp_.print(ks.kinematics.outputs[i]));
-      s += function(ks.kinematics, "kinematics", "// q': the state's speeds.\n", "Scalar* qdot_", tail);
-    }
+    s += outputs_function(ks.kinematics, "kinematics", "// q': the state's speeds.\n", "qdot_");
     return s;
   }
 
@@ -315,12 +310,7 @@ class HeaderWriter {
                     "// The constraint reactions lambda_k (Eq. 50), with Q^(r)_i = sum_k lambda_k a^k_i (Eq. 16).\n",
                     "[[maybe_unused]] Scalar* lambda_", tail);
     }
-    {
-      begin(ks.kinematics);
-      std::string tail;
-      for (int i = 0; i < n; ++i) tail += fmt::format("  qdot_[{}] = {};\n", i, cpp_.print(ks.kinematics.outputs[i]));
-      s += function(ks.kinematics, "kinematics", "// q' = A w + A_{n+1} (Eq. 20).\n", "Scalar* qdot_", tail);
-    }
+    s += outputs_function(ks.kinematics, "kinematics", "// q' = A w + A_{n+1} (Eq. 20).\n", "qdot_");
     return s;
   }
 
@@ -460,7 +450,7 @@ std::string emit_header(const ModelSpec& spec, const MaggiSystem& sys, const Ker
   std::vector<std::string> singular;
   for (const auto& s : sys.singular) {
     CppPrinter p([](const symbol& x) { return x.get_name(); });
-    singular.push_back(fmt::format("{} vanishes where {} = 0", s.what, p.print(s.expression)));
+    singular.push_back(fmt::format("{} {} vanishes at {}", s.what, p.print(s.expression), s.where()));
   }
   std::map<std::string, std::string> v = {
       {"TITLE", fmt::format("{}: equations of motion and constraint reactions", spec.name)},

@@ -8,6 +8,7 @@ add_executable(test_run
   test_compile_cache.cpp
   test_integrators.cpp
   test_commands.cpp
+  test_hard_cases.cpp
   test_formulations.cpp
   test_stabilization.cpp
   ${PROJECT_SOURCE_DIR}/tests/support/allocation_counter.cpp)
@@ -18,6 +19,6 @@ target_compile_definitions(test_run PRIVATE
   MAGGI_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}/maggi-cache")
 maggi_warnings(test_run)
 
-foreach(area time_function scene compile_cache contract integrators commands formulations stabilization)
+foreach(area time_function scene compile_cache contract integrators commands hard_cases formulations stabilization)
   add_test(NAME run.${area} COMMAND test_run "[${area}]")
 endforeach()
