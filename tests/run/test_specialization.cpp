@@ -276,7 +276,7 @@ TEST_CASE("outputs: a scene without reactions, energy or residuals gets no such 
   CHECK_FALSE(bind_scene(*sc, flat.spec, diags));
   const std::string errors = format(diags);
   INFO(errors);
-  CHECK(errors.find("diff_drive_full.yaml:13:1: error: the scene asks for reactions but the model's header has no "
+  CHECK(errors.find("diff_drive_full.yaml:14:1: error: the scene asks for reactions but the model's header has no "
                     "reactions function") != std::string::npos);
   CHECK(errors.find("asks for energy") != std::string::npos);
   CHECK(errors.find("asks for residuals") != std::string::npos);
