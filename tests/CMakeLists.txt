@@ -51,6 +51,15 @@ foreach(model sled.yaml sled_dependent.yaml ntrailer/ntrailer_N1.yaml ntrailer/n
               diff_drive.yaml)
   maggi_generate(headers ${model})
 endforeach()
+# A header specialized to a scene (no reactions, energy or residual code, d folded, three effects
+# out), in its own namespace: it must compile warning-free like the full ones.
+set(flat_header ${MAGGI_GENERATED_DIR}/diff_drive_flat.hpp)
+add_custom_command(OUTPUT ${flat_header}
+  COMMAND maggi-gen ${PROJECT_SOURCE_DIR}/models/diff_drive.yaml --scene ${PROJECT_SOURCE_DIR}/models/scenes/diff_drive_flat.yaml
+          -o ${flat_header} --quiet --namespace diff_drive_flat
+  DEPENDS maggi-gen ${PROJECT_SOURCE_DIR}/models/diff_drive.yaml ${PROJECT_SOURCE_DIR}/models/scenes/diff_drive_flat.yaml
+  COMMENT "maggi-gen diff_drive.yaml --scene diff_drive_flat.yaml")
+list(APPEND headers ${flat_header})
 # Emitted code must be warning-free under the strict flags: this is the only TU that includes it.
 add_library(maggi_emitted_models STATIC generated/emitted_models.cpp ${headers})
 target_include_directories(maggi_emitted_models PRIVATE ${MAGGI_GENERATED_DIR})

@@ -4,6 +4,7 @@
 
 #include "cartesian_pendulum.hpp"
 #include "diff_drive.hpp"
+#include "diff_drive_flat.hpp"
 #include "double_pendulum.hpp"
 #include "ntrailer_N1.hpp"
 #include "ntrailer_N16.hpp"
@@ -101,6 +102,18 @@ const std::vector<EmittedModel>& null_space_models() {
       MAGGI_TEST_MODEL(diff_drive_ns, "diff_drive.yaml"),
   };
   return models;
+}
+
+// The scene-specialized header's functions, instantiated under the strict flags (it has no
+// reactions, so it is not an EmittedModel; tests/run/test_specialization.cpp checks its values).
+void instantiate_specialized_header() {
+  double x[diff_drive_flat::n_state] = {}, xd[diff_drive_flat::n_state], qd[diff_drive_flat::n_coordinates],
+         J[diff_drive_flat::n_state * diff_drive_flat::n_state];
+  const diff_drive_flat::Parameters p{};
+  const diff_drive_flat::Inputs u{};
+  diff_drive_flat::rhs(0.0, x, p, u, xd);
+  diff_drive_flat::kinematics(0.0, x, p, u, qd);
+  diff_drive_flat::jacobian(0.0, x, p, u, J);
 }
 
 const EmittedModel& emitted_model(const std::string& name) {
