@@ -10,22 +10,65 @@ namespace detail {
 
 using namespace GiNaC;
 
+Dependencies::Dependencies(const std::vector<ex>& vars) : track_(vars.size() <= kMaxVars) {
+  all_.set();
+  if (!track_) return;
+  for (size_t i = 0; i < vars.size(); ++i) index_[vars[i]] = i;
+}
+
+Dependencies::Bits Dependencies::bit(size_t i) const {
+  if (!track_) return all_;
+  Bits b;
+  b.set(i);
+  return b;
+}
+
+void Dependencies::define(const ex& symbol, const ex& rhs) {
+  if (track_) memo_[symbol] = of(rhs);
+}
+
+const Dependencies::Bits& Dependencies::of(const ex& e) {
+  if (!track_) return all_;
+  const Node kind = node_kind(e);
+  if (kind == Node::numeric || kind == Node::constant) return none_;
+  if (kind == Node::symbol) {
+    if (auto it = memo_.find(e); it != memo_.end()) return it->second;
+    auto it = index_.find(e);
+    if (it == index_.end()) return none_;  // a parameter or input
+    return memo_.emplace(e, bit(it->second)).first->second;
+  }
+  if (auto it = memo_.find(e); it != memo_.end()) return it->second;
+  Bits b;
+  for (size_t i = 0; i < e.nops(); ++i) b |= of(e.op(i));
+  return memo_.emplace(e, b).first->second;
+}
+
+ex function_derivative(const ex& f) {
+  const ex& u = f.op(0);
+  if (is_ex_the_function(f, sin)) return cos(u);
+  if (is_ex_the_function(f, cos)) return -sin(u);
+  symbol s;
+  return function(ex_to<function>(f).get_serial(), s).diff(s).subs(s == u);
+}
+
 ex DirectionalDerivative::operator()(const ex& e) {
-  if (is_a<numeric>(e) || is_a<constant>(e)) return 0;
-  if (is_a<symbol>(e)) {
+  const Node kind = node_kind(e);
+  if (kind == Node::numeric || kind == Node::constant) return 0;
+  if (kind == Node::symbol) {
     auto it = tangent_.find(e);
     return it == tangent_.end() ? ex(0) : it->second;
   }
   if (auto it = memo_.find(e); it != memo_.end()) return it->second;
+  if (deps_ && (deps_->of(e) & mask_).none()) return 0;
   ex r = 0;
-  if (is_a<add>(e)) {
+  if (kind == Node::add) {
     exvector terms;
     for (size_t i = 0; i < e.nops(); ++i) {
       ex d = (*this)(e.op(i));
       if (!d.is_zero()) terms.push_back(d);
     }
     r = add(terms);
-  } else if (is_a<mul>(e)) {
+  } else if (kind == Node::mul) {
     exvector terms;
     for (size_t i = 0; i < e.nops(); ++i) {
       ex d = (*this)(e.op(i));
@@ -36,19 +79,15 @@ ex DirectionalDerivative::operator()(const ex& e) {
       terms.push_back(mul(factors));
     }
     r = add(terms);
-  } else if (is_a<power>(e)) {
+  } else if (kind == Node::power) {
     const ex &b = e.op(0), &x = e.op(1);
     ex db = (*this)(b), dx = (*this)(x);
     if (!db.is_zero()) r += x * pow(b, x - 1) * db;
     if (!dx.is_zero()) r += e * log(b) * dx;
-  } else if (is_a<function>(e)) {
+  } else if (kind == Node::function) {
     if (e.nops() != 1) throw std::runtime_error("directional derivative: only one-argument functions are supported");
     ex darg = (*this)(e.op(0));
-    if (!darg.is_zero()) {
-      symbol s;
-      ex fs = function(ex_to<function>(e).get_serial(), s);
-      r = fs.diff(s).subs(s == e.op(0)) * darg;
-    }
+    if (!darg.is_zero()) r = function_derivative(e) * darg;
   } else {
     throw std::runtime_error("directional derivative: unsupported expression node");
   }

@@ -4,6 +4,7 @@
 #include "derive/detail/assemble.hpp"
 #include "derive/detail/block_solve.hpp"
 #include "derive/detail/calculus.hpp"
+#include "derive/detail/expr_utils.hpp"
 #include "derive/detail/quasi_velocity_matrix.hpp"
 #include "derive/detail/steps.hpp"
 
@@ -22,51 +23,112 @@ constexpr int kClosedFormMaxOps = 400;
 // evaluates it by central differences and says so.
 constexpr long kJacobianMaxWork = 1500;
 
-// Tree size up to `limit` (counts every occurrence; stops early).
-int tree_size(const ex& e, int limit) {
-  int n = 1;
-  for (size_t i = 0; i < e.nops() && n <= limit; ++i) n += tree_size(e.op(i), limit - n);
-  return n;
+// Tree size up to `limit` (counts every occurrence; stops early), noting sin and cos nodes.
+struct Scan {
+  int size = 0;
+  bool sin = false, cos = false;
+};
+void scan(const ex& e, int limit, Scan& s) {
+  ++s.size;
+  if (detail::node_kind(e) == detail::Node::function) {
+    s.sin = s.sin || is_ex_the_function(e, sin);
+    s.cos = s.cos || is_ex_the_function(e, cos);
+  }
+  for (size_t i = 0; i < e.nops() && s.size <= limit; ++i) scan(e.op(i), limit, s);
 }
+
+// e.subs(cos(u)^2 == 1 - sin(u)^2, subs_options::algebraic) without the pattern matcher (which
+// cost more than the rest of the local simplification): a power cos(u)^k, k >= 2 an integer,
+// becomes cos(u)^(k mod 2) (1 - sin(u)^2)^(k div 2); like GiNaC's algebraic substitution, a power
+// whose base or exponent changed is not matched again.
+struct Cos2ToSin2 : map_function {
+  ex operator()(const ex& e) override {
+    switch (detail::node_kind(e)) {
+      case detail::Node::symbol:
+      case detail::Node::numeric:
+      case detail::Node::constant: return e;
+      case detail::Node::power: {
+        const ex b = e.op(0), x = e.op(1);
+        const ex b2 = (*this)(b), x2 = (*this)(x);
+        if (!are_ex_trivially_equal(b, b2) || !are_ex_trivially_equal(x, x2)) return pow(b2, x2);
+        if (is_ex_the_function(b, cos) && x.info(info_flags::posint)) {
+          const int k = ex_to<numeric>(x).to_int();
+          if (k < 2) return e;
+          const ex& u = b.op(0);
+          return pow(b, k % 2) * pow(1 - pow(sin(u), 2), k / 2);
+        }
+        return e;
+      }
+      case detail::Node::add:
+      case detail::Node::mul: {
+        // Rebuilt only when a term changed (expairseq::map always rebuilds).
+        exvector ops;
+        bool changed = false;
+        for (size_t i = 0; i < e.nops(); ++i) {
+          const ex term = e.op(i);  // op() of a sum or product may build a new node each call
+          ops.push_back((*this)(term));
+          changed = changed || !are_ex_trivially_equal(ops.back(), term);
+        }
+        if (!changed) return e;
+        return is_a<add>(e) ? ex(add(ops)) : ex(mul(ops));
+      }
+      default: return e.map(*this);
+    }
+  }
+};
 
 // A quantity this small (cos(q), -L, 1/L) is cheaper to repeat than to name, and repeating it lets
 // GiNaC cancel what naming would hide (e.g. A*cos(q) - cos(q)*A). Products stay named: inlined
 // into larger products they would merge and lose their sharing.
 bool atom_like(const ex& e) {
-  return is_a<symbol>(e) || is_a<numeric>(e) || is_a<constant>(e) ||
-         (is_a<function>(e) && e.nops() == 1 && is_a<symbol>(e.op(0)));
+  switch (detail::node_kind(e)) {
+    case detail::Node::symbol:
+    case detail::Node::numeric:
+    case detail::Node::constant: return true;
+    case detail::Node::function: return e.nops() == 1 && detail::node_kind(e.op(0)) == detail::Node::symbol;
+    default: return false;
+  }
 }
 bool small(const ex& e) {
-  if (atom_like(e)) return true;
-  if (is_a<mul>(e) && e.nops() == 2 && is_a<numeric>(e.op(1))) return atom_like(e.op(0));
-  if (is_a<power>(e) && is_a<numeric>(e.op(1))) return atom_like(e.op(0));
-  return false;
+  switch (detail::node_kind(e)) {
+    case detail::Node::mul: return e.nops() == 2 && detail::node_kind(e.op(1)) == detail::Node::numeric && atom_like(e.op(0));
+    case detail::Node::power: return detail::node_kind(e.op(1)) == detail::Node::numeric && atom_like(e.op(0));
+    default: return atom_like(e);
+  }
 }
 
 // count_ops without the DAG bookkeeping: these expressions are small and rarely share nodes.
 int tree_ops(const ex& e) {
-  if (is_a<symbol>(e) || is_a<numeric>(e) || is_a<constant>(e)) return 0;
+  const detail::Node kind = detail::node_kind(e);
+  if (kind == detail::Node::symbol || kind == detail::Node::numeric || kind == detail::Node::constant) return 0;
+  const size_t nops = e.nops();
   int n = 0;
-  if (is_a<mul>(e) && is_a<numeric>(e.op(e.nops() - 1))) {
-    bool minus_one = ex_to<numeric>(e.op(e.nops() - 1)) == -1;
-    n = static_cast<int>(e.nops()) - (minus_one ? 2 : 1);
-    for (size_t i = 0; i + 1 < e.nops(); ++i) n += tree_ops(e.op(i));
-    return n;
+  if (kind == detail::Node::mul) {
+    const ex last = e.op(nops - 1);
+    if (detail::node_kind(last) == detail::Node::numeric) {
+      bool minus_one = ex_to<numeric>(last) == -1;
+      n = static_cast<int>(nops) - (minus_one ? 2 : 1);
+      for (size_t i = 0; i + 1 < nops; ++i) n += tree_ops(e.op(i));
+      return n;
+    }
   }
-  if (is_a<add>(e) || is_a<mul>(e)) n = static_cast<int>(e.nops()) - 1;
+  if (kind == detail::Node::add || kind == detail::Node::mul) n = static_cast<int>(nops) - 1;
   else n = 1;
-  for (size_t i = 0; i < e.nops(); ++i) n += tree_ops(e.op(i));
+  for (size_t i = 0; i < nops; ++i) n += tree_ops(e.op(i));
   return n;
 }
 
 // Local simplification where it is cheap to try and measured to pay: expand and apply
 // sin^2 + cos^2 = 1, kept only when it lowers the operation count.
 ex locally_simplified(const ex& e) {
-  if (tree_size(e, 80) > 80) return e;
+  const detail::Node kind = detail::node_kind(e);
+  if (kind != detail::Node::mul && kind != detail::Node::add) return e;
+  Scan sc;
+  scan(e, 80, sc);
   // Only sin^2 + cos^2 = 1 can shrink a product of sums here; without both there is nothing to try.
-  if (!e.has(sin(wild(0))) || !e.has(cos(wild(0))) || !is_a<mul>(e) && !is_a<add>(e)) return e;
-  ex x = e.expand();
-  x = x.subs(pow(cos(wild(0)), 2) == 1 - pow(sin(wild(0)), 2), subs_options::algebraic).expand();
+  if (sc.size > 80 || !sc.sin || !sc.cos) return e;
+  Cos2ToSin2 cos2;
+  ex x = cos2(e.expand()).expand();
   return tree_ops(x) < tree_ops(e) ? x : e;
 }
 
@@ -74,12 +136,21 @@ class StepBuilder {
  public:
   explicit StepBuilder(std::vector<Assignment>& steps) : steps_(steps) {}
   // A named intermediate; small right-hand sides are propagated instead.
-  ex define(const std::string& name, const ex& rhs, bool simplify = true) {
-    ex r = rhs.subs(alias_);
-    if (simplify) r = locally_simplified(r);
+  ex define(const std::string& name, const ex& rhs) { return define_substituted(name, rhs.subs(alias_)); }
+  // The same for a rhs already free of aliased q' symbols.
+  ex define_substituted(const std::string& name, const ex& rhs) {
+    ex r = locally_simplified(rhs);
     if (small(r)) return r;
     symbol s(fmt::format("{}{}_", name, counter_++));
     steps_.push_back({s, r});
+    return s;
+  }
+  // A named derivative of steps already free of aliased q' (as every step is once the
+  // kinematics are bound): no substitution, no simplification.
+  ex define_derivative(const std::string& name, const ex& rhs) {
+    if (small(rhs)) return rhs;
+    symbol s(fmt::format("{}{}_", name, counter_++));
+    steps_.push_back({s, rhs});
     return s;
   }
   // Bind an existing symbol (q'_i) to a value.
@@ -87,15 +158,23 @@ class StepBuilder {
     ex r = locally_simplified(rhs.subs(alias_));
     if (small(r)) {
       alias_[s] = r;
+      stale_ = steps_.size();
       return;
     }
     steps_.push_back({s, r});
   }
   const exmap& alias() const { return alias_; }
+  // Steps defined before the last alias was bound may still name aliased q' symbols: rewrite those
+  // (the later ones were substituted with the complete aliases when defined).
+  void substitute_stale_aliases() {
+    for (size_t i = 0; i < stale_ && i < steps_.size(); ++i) steps_[i].rhs = steps_[i].rhs.subs(alias_);
+    stale_ = 0;
+  }
 
  private:
   std::vector<Assignment>& steps_;
   exmap alias_;
+  size_t stale_ = 0;  // steps_[0, stale_) were defined before the last alias was bound
   int counter_ = 0;
 };
 
@@ -110,14 +189,21 @@ void jacobian(MaggiSystem& S, StepBuilder& sb) {
   S.df = matrix(S.k, ns);
   S.dMbar.assign(ns, matrix(S.k, S.k));
   const std::vector<Assignment> steps = S.steps;  // the derivative steps are appended to S.steps
+  // Which state variables each step depends on (through earlier steps): a step free of x_j has
+  // d/dx_j = 0 and is skipped, and within a step only sub-expressions containing x_j are visited.
+  detail::Dependencies deps(state);
+  for (const auto& st : steps) deps.define(st.lhs, st.rhs);
+  std::vector<ex> qd(S.n);
+  for (int i = 0; i < S.n; ++i) qd[i] = ex(S.qd[i]).subs(S.qd_alias);
   for (int j = 0; j < ns; ++j) {
-    DirectionalDerivative dd(exmap{{state[j], 1}});
+    DirectionalDerivative dd(exmap{{state[j], 1}}, &deps, deps.bit(j));
     for (const auto& st : steps) {
+      if (!deps.may_contain(st.lhs, j)) continue;
       ex d = dd(st.rhs);
       // not simplified: the Jacobian is off the integrator's hot path, its cost is derivation time
-      if (!d.is_zero()) dd.set(st.lhs, sb.define(fmt::format("d{}_", j), d, false));
+      if (!d.is_zero()) dd.set(st.lhs, sb.define_derivative(fmt::format("d{}_", j), d));
     }
-    for (int i = 0; i < S.n; ++i) S.dqd(i, j) = dd(ex(S.qd[i]).subs(S.qd_alias));
+    for (int i = 0; i < S.n; ++i) S.dqd(i, j) = dd(qd[i]);
     for (int a = 0; a < S.k; ++a) {
       S.df(a, j) = dd(S.f[a]);
       for (int b = 0; b < S.k; ++b) S.dMbar[j](a, b) = dd(S.Mbar(a, b));
@@ -241,10 +327,11 @@ std::optional<MaggiSystem> derive(const ModelSpec& spec, Diagnostics& d) {
   std::vector<ex> c = detail::solve(S.a, plan, gamma, "c_", define);
 
   // E - Q at q'' = c, and M A_b as the derivative of the momenta along A_b.
-  exmap qdd_to_c;
+  // One substitution pass over each E_i: q'' -> c and the aliased q' (c is already free of them).
+  exmap qdd_to_c = sb.alias();
   for (int i = 0; i < n; ++i) qdd_to_c[S.qdd[i]] = c[i];
   std::vector<ex> r(n);
-  for (int i = 0; i < n; ++i) r[i] = define("r_", S.E[i].subs(qdd_to_c) - S.Q[i]);
+  for (int i = 0; i < n; ++i) r[i] = sb.define_substituted("r_", S.E[i].subs(qdd_to_c) - S.Q[i].subs(sb.alias()));
   std::vector<std::vector<ex>> y(k);
   for (int b = 0; b < k; ++b) {
     exmap tangent;
@@ -274,8 +361,7 @@ std::optional<MaggiSystem> derive(const ModelSpec& spec, Diagnostics& d) {
     for (int i = 0; i < n; ++i) row += S.a(j, i) * S.qd[i];
     S.residual.push_back(row);
   }
-  // Steps may still name aliased q' symbols: rewrite them once.
-  for (auto& st : S.steps) st.rhs = st.rhs.subs(sb.alias());
+  sb.substitute_stale_aliases();
   S.qd_alias = sb.alias();
 
   if (n <= kClosedFormMaxN) {

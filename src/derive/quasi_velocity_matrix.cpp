@@ -16,10 +16,13 @@ bool linear_row(const ex& row, const Symbols& s, std::vector<ex>& coeffs, ex& of
   coeffs.assign(s.n, 0);
   exmap zero;
   for (int i = 0; i < s.n; ++i) zero[s.qd[i]] = 0;
+  Dependencies deps(std::vector<ex>(s.qd.begin(), s.qd.end()));
   for (int i = 0; i < s.n; ++i) {
     coeffs[i] = row.diff(s.qd[i]);
+    // A coefficient free of every q' is linear as it stands; only one containing some q' needs
+    // the (costly) check that those q' cancel.
     for (int j = 0; j < s.n; ++j)
-      if (!normal(coeffs[i].diff(s.qd[j])).is_zero()) return false;
+      if (deps.may_contain(coeffs[i], j) && !normal(coeffs[i].diff(s.qd[j])).is_zero()) return false;
   }
   offset = row.subs(zero);
   return true;

@@ -2,7 +2,34 @@
 #pragma once
 #include <ginac/ginac.h>
 
+#include <typeinfo>
+
 namespace maggi::detail {
+
+// The node classes the derivation walks. GiNaC's is_a<T> is a dynamic_cast (a class-hierarchy
+// walk with string compares across the shared library, about 200 instructions); on the
+// derivative and dependency walks it was a third of the cost. The exact class is compared first
+// (its type_info object is unique, so a pointer compare decides), is_a only for subclasses.
+enum class Node { numeric, constant, symbol, add, mul, power, function, other };
+
+inline Node node_kind(const GiNaC::ex& e) {
+  using namespace GiNaC;
+  const std::type_info& t = typeid(ex_to<basic>(e));
+  if (&t == &typeid(symbol)) return Node::symbol;
+  if (&t == &typeid(mul)) return Node::mul;
+  if (&t == &typeid(add)) return Node::add;
+  if (&t == &typeid(numeric)) return Node::numeric;
+  if (&t == &typeid(power)) return Node::power;
+  if (&t == &typeid(function)) return Node::function;
+  if (is_a<symbol>(e)) return Node::symbol;  // realsymbol, possymbol
+  if (is_a<numeric>(e)) return Node::numeric;
+  if (is_a<constant>(e)) return Node::constant;
+  if (is_a<add>(e)) return Node::add;
+  if (is_a<mul>(e)) return Node::mul;
+  if (is_a<power>(e)) return Node::power;
+  if (is_a<function>(e)) return Node::function;
+  return Node::other;
+}
 
 inline bool is_leaf(const GiNaC::ex& e) {
   return GiNaC::is_a<GiNaC::symbol>(e) || GiNaC::is_a<GiNaC::numeric>(e) || GiNaC::is_a<GiNaC::constant>(e);
