@@ -51,6 +51,53 @@ ex function_derivative(const ex& f) {
   return function(ex_to<function>(f).get_serial(), s).diff(s).subs(s == u);
 }
 
+// e.subs(cos(u)^2 == 1 - sin(u)^2, subs_options::algebraic) without the pattern matcher (which
+// cost more than the rest of the local simplification): a power cos(u)^k, k >= 2 an integer,
+// becomes cos(u)^(k mod 2) (1 - sin(u)^2)^(k div 2); like GiNaC's algebraic substitution, a power
+// whose base or exponent changed is not matched again.
+namespace {
+struct Cos2ToSin2 : map_function {
+  ex operator()(const ex& e) override {
+    switch (node_kind(e)) {
+      case Node::symbol:
+      case Node::numeric:
+      case Node::constant: return e;
+      case Node::power: {
+        const ex b = e.op(0), x = e.op(1);
+        const ex b2 = (*this)(b), x2 = (*this)(x);
+        if (!are_ex_trivially_equal(b, b2) || !are_ex_trivially_equal(x, x2)) return pow(b2, x2);
+        if (is_ex_the_function(b, cos) && x.info(info_flags::posint)) {
+          const int k = ex_to<numeric>(x).to_int();
+          if (k < 2) return e;
+          const ex& u = b.op(0);
+          return pow(b, k % 2) * pow(1 - pow(sin(u), 2), k / 2);
+        }
+        return e;
+      }
+      case Node::add:
+      case Node::mul: {
+        // Rebuilt only when a term changed (expairseq::map always rebuilds).
+        exvector ops;
+        bool changed = false;
+        for (size_t i = 0; i < e.nops(); ++i) {
+          const ex term = e.op(i);  // op() of a sum or product may build a new node each call
+          ops.push_back((*this)(term));
+          changed = changed || !are_ex_trivially_equal(ops.back(), term);
+        }
+        if (!changed) return e;
+        return is_a<add>(e) ? ex(add(ops)) : ex(mul(ops));
+      }
+      default: return e.map(*this);
+    }
+  }
+};
+}  // namespace
+
+ex cos_squared_to_sine(const ex& e) {
+  Cos2ToSin2 f;
+  return f(e);
+}
+
 ex DirectionalDerivative::operator()(const ex& e) {
   const Node kind = node_kind(e);
   if (kind == Node::numeric || kind == Node::constant) return 0;
@@ -151,15 +198,13 @@ ex inline_steps(const ex& e, const std::vector<Assignment>& steps) {
 
 namespace {
 ex trig_poly(const ex& e) {
-  ex x = e.expand();
   // cos(u)^2 -> 1 - sin(u)^2, algebraically (cos^3 = cos * cos^2 as well).
-  x = x.subs(pow(cos(wild(0)), 2) == 1 - pow(sin(wild(0)), 2), subs_options::algebraic).expand();
-  return x;
+  return detail::cos_squared_to_sine(e.expand()).expand();
 }
 }  // namespace
 
 ex trig_normalize(const ex& e) {
-  ex nd = normal(e).numer_denom();
+  ex nd = e.numer_denom();  // normalizes e itself (a separate normal() first would do it twice)
   ex n = trig_poly(nd.op(0)), d = trig_poly(nd.op(1));
   if (d.is_equal(1)) return n;
   return normal(n / d);

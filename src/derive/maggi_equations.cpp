@@ -37,46 +37,6 @@ void scan(const ex& e, int limit, Scan& s) {
   for (size_t i = 0; i < e.nops() && s.size <= limit; ++i) scan(e.op(i), limit, s);
 }
 
-// e.subs(cos(u)^2 == 1 - sin(u)^2, subs_options::algebraic) without the pattern matcher (which
-// cost more than the rest of the local simplification): a power cos(u)^k, k >= 2 an integer,
-// becomes cos(u)^(k mod 2) (1 - sin(u)^2)^(k div 2); like GiNaC's algebraic substitution, a power
-// whose base or exponent changed is not matched again.
-struct Cos2ToSin2 : map_function {
-  ex operator()(const ex& e) override {
-    switch (detail::node_kind(e)) {
-      case detail::Node::symbol:
-      case detail::Node::numeric:
-      case detail::Node::constant: return e;
-      case detail::Node::power: {
-        const ex b = e.op(0), x = e.op(1);
-        const ex b2 = (*this)(b), x2 = (*this)(x);
-        if (!are_ex_trivially_equal(b, b2) || !are_ex_trivially_equal(x, x2)) return pow(b2, x2);
-        if (is_ex_the_function(b, cos) && x.info(info_flags::posint)) {
-          const int k = ex_to<numeric>(x).to_int();
-          if (k < 2) return e;
-          const ex& u = b.op(0);
-          return pow(b, k % 2) * pow(1 - pow(sin(u), 2), k / 2);
-        }
-        return e;
-      }
-      case detail::Node::add:
-      case detail::Node::mul: {
-        // Rebuilt only when a term changed (expairseq::map always rebuilds).
-        exvector ops;
-        bool changed = false;
-        for (size_t i = 0; i < e.nops(); ++i) {
-          const ex term = e.op(i);  // op() of a sum or product may build a new node each call
-          ops.push_back((*this)(term));
-          changed = changed || !are_ex_trivially_equal(ops.back(), term);
-        }
-        if (!changed) return e;
-        return is_a<add>(e) ? ex(add(ops)) : ex(mul(ops));
-      }
-      default: return e.map(*this);
-    }
-  }
-};
-
 // A quantity this small (cos(q), -L, 1/L) is cheaper to repeat than to name, and repeating it lets
 // GiNaC cancel what naming would hide (e.g. A*cos(q) - cos(q)*A). Products stay named: inlined
 // into larger products they would merge and lose their sharing.
@@ -127,8 +87,7 @@ ex locally_simplified(const ex& e) {
   scan(e, 80, sc);
   // Only sin^2 + cos^2 = 1 can shrink a product of sums here; without both there is nothing to try.
   if (sc.size > 80 || !sc.sin || !sc.cos) return e;
-  Cos2ToSin2 cos2;
-  ex x = cos2(e.expand()).expand();
+  ex x = detail::cos_squared_to_sine(e.expand()).expand();
   return tree_ops(x) < tree_ops(e) ? x : e;
 }
 

@@ -58,6 +58,10 @@ class DirectionalDerivative {
   Dependencies::Bits mask_;
 };
 
+// e.subs(cos(u)^2 == 1 - sin(u)^2, subs_options::algebraic), the same result without GiNaC's
+// pattern matcher (which cost more than the expansions around it).
+GiNaC::ex cos_squared_to_sine(const GiNaC::ex& e);
+
 // d f(u)/d u for a one-argument function node f(u): cos(u) for sin(u), -sin(u) for cos(u), else
 // GiNaC's own derivative of f at u.
 GiNaC::ex function_derivative(const GiNaC::ex& f);
