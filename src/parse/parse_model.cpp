@@ -302,8 +302,12 @@ class ModelParser {
   }
 
   bool check_identifier(const std::string& name, const SourceLoc& l, const std::string& what) {
-    static const std::regex ident("[A-Za-z][A-Za-z0-9_]*");
-    if (!std::regex_match(name, ident) || name.back() == '_') {
+    // [A-Za-z][A-Za-z0-9_]*, checked by hand: compiling a std::regex was a sixth of parsing a model.
+    auto letter = [](char c) { return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z'); };
+    auto digit = [](char c) { return c >= '0' && c <= '9'; };
+    bool ident = !name.empty() && letter(name.front());
+    for (char c : name) ident = ident && (letter(c) || digit(c) || c == '_');
+    if (!ident || name.back() == '_') {
       d_.error(l, fmt::format("{} '{}' is not a valid name", what, name),
                "names are C++ identifiers: a letter, then letters, digits or '_', not ending in '_' "
                "(emitted code keeps trailing '_' for itself)");
