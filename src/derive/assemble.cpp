@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "derive/derive.hpp"
+#include "derive/detail/calculus.hpp"
 
 namespace maggi::detail {
 
@@ -34,7 +35,9 @@ Vec3 unit(int axis) {
   e[axis] = 1;
   return e;
 }
-Vec3 partial(const Vec3& v, const symbol& qd) { return {v[0].diff(qd), v[1].diff(qd), v[2].diff(qd)}; }
+Vec3 partial(const Vec3& v, const symbol& qd) {
+  return {detail::partial(v[0], qd), detail::partial(v[1], qd), detail::partial(v[2], qd)};
+}
 
 // The elementary rotation about axis x, y or z by angle a (body components -> rotated components).
 Mat3 elementary(int axis, const ex& a) {
@@ -141,7 +144,7 @@ std::optional<Assembly> assemble(const ModelSpec& spec, Diagnostics& d) {
     const Vec3& w = m.body_frame ? k.omega_b : k.omega;
     for (int i = 0; i < n; ++i) out.Q[i] += dot(m.torque.value, partial(w, spec.coordinates[i].qd));
   }
-  for (int i = 0; i < n; ++i) out.Q[i] -= spec.potential_energy.value.diff(spec.coordinates[i].q);
+  for (int i = 0; i < n; ++i) out.Q[i] -= partial(spec.potential_energy.value, spec.coordinates[i].q);
 
   // Eq. (4): the rows, in model order: velocity constraints, holonomic ones differentiated, rolling.
   for (const auto& c : spec.constraints)
@@ -166,7 +169,7 @@ std::optional<Assembly> assemble(const ModelSpec& spec, Diagnostics& d) {
     for (size_t j = 0; j < r.directions.size(); ++j) {
       ex row = dot(vP, r.directions[j].value);
       bool any = false;
-      for (const auto& c : spec.coordinates) any = any || !normal(row.diff(c.qd)).is_zero();
+      for (const auto& c : spec.coordinates) any = any || !normal(partial(row, c.qd)).is_zero();
       if (!any) {
         d.error(r.directions[j].loc,
                 fmt::format("rolling constraint: the contact velocity has no component along direction {}", j + 1),

@@ -1,3 +1,4 @@
+#include <cmath>
 #include <stdexcept>
 #include <unordered_set>
 
@@ -140,6 +141,89 @@ ex DirectionalDerivative::operator()(const ex& e) {
   }
   memo_.emplace(e, r);
   return r;
+}
+
+ex Substitution::operator()(const ex& e) {
+  switch (node_kind(e)) {
+    case Node::numeric:
+    case Node::constant: return e;
+    case Node::symbol: {
+      auto it = map_.find(e);
+      return it == map_.end() ? e : it->second;
+    }
+    default: break;
+  }
+  if (e.nops() == 0) return e.subs(map_);
+  if (auto it = memo_.find(e); it != memo_.end()) return it->second;
+  const Node kind = node_kind(e);
+  ex r = e;
+  if (kind == Node::add || kind == Node::mul || kind == Node::power || kind == Node::function) {
+    exvector ops;
+    bool changed = false;
+    for (size_t i = 0; i < e.nops(); ++i) {
+      const ex term = e.op(i);  // op() of a sum or product may build a new node each call
+      ops.push_back((*this)(term));
+      changed = changed || !are_ex_trivially_equal(ops.back(), term);
+    }
+    if (changed) {
+      if (kind == Node::add) r = add(ops);
+      else if (kind == Node::mul) r = mul(ops);
+      else if (kind == Node::power) r = pow(ops[0], ops[1]);
+      else r = function(ex_to<function>(e).get_serial(), ops);
+    }
+  } else {
+    r = e.subs(map_);
+  }
+  memo_.emplace(e, r);
+  return r;
+}
+
+ex partial(const ex& e, const symbol& x, Dependencies* deps, size_t bit) {
+  try {
+    return deps ? DirectionalDerivative(exmap{{x, 1}}, deps, deps->bit(bit))(e) : DirectionalDerivative(exmap{{x, 1}})(e);
+  } catch (const std::runtime_error&) {
+    return e.diff(x);  // a node the directional derivative does not handle (e.g. atan2(y, x))
+  }
+}
+
+double evaluate_double(const ex& e, const std::map<ex, double, ex_is_less>& values) {
+  switch (node_kind(e)) {
+    case Node::numeric:
+      if (ex_to<numeric>(e).is_real()) return ex_to<numeric>(e).to_double();
+      break;
+    case Node::symbol:
+      if (auto it = values.find(e); it != values.end()) return it->second;
+      break;
+    case Node::add: {
+      double v = 0;
+      for (size_t i = 0; i < e.nops(); ++i) v += evaluate_double(e.op(i), values);
+      return v;
+    }
+    case Node::mul: {
+      double v = 1;
+      for (size_t i = 0; i < e.nops(); ++i) v *= evaluate_double(e.op(i), values);
+      return v;
+    }
+    case Node::power: {
+      const double v = std::pow(evaluate_double(e.op(0), values), evaluate_double(e.op(1), values));
+      if (!std::isnan(v)) return v;
+      break;  // e.g. a negative base to a fractional power: complex, which evaluate() reports
+    }
+    case Node::function: {
+      if (e.nops() != 1) break;
+      const double u = evaluate_double(e.op(0), values);
+      if (is_ex_the_function(e, sin)) return std::sin(u);
+      if (is_ex_the_function(e, cos)) return std::cos(u);
+      if (is_ex_the_function(e, tan)) return std::tan(u);
+      if (is_ex_the_function(e, exp)) return std::exp(u);
+      if (is_ex_the_function(e, log)) return std::log(u);
+      break;
+    }
+    default: break;
+  }
+  exmap m;
+  for (const auto& [k, v] : values) m[k] = v;
+  return evaluate(e, m);
 }
 
 bool free_of(const ex& e, const lst& vars) {

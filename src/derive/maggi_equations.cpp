@@ -289,8 +289,9 @@ std::optional<MaggiSystem> derive(const ModelSpec& spec, Diagnostics& d) {
   // One substitution pass over each E_i: q'' -> c and the aliased q' (c is already free of them).
   exmap qdd_to_c = sb.alias();
   for (int i = 0; i < n; ++i) qdd_to_c[S.qdd[i]] = c[i];
+  detail::Substitution at_c(qdd_to_c);
   std::vector<ex> r(n);
-  for (int i = 0; i < n; ++i) r[i] = sb.define_substituted("r_", S.E[i].subs(qdd_to_c) - S.Q[i].subs(sb.alias()));
+  for (int i = 0; i < n; ++i) r[i] = sb.define_substituted("r_", at_c(S.E[i]) - at_c(S.Q[i]));
   std::vector<std::vector<ex>> y(k);
   for (int b = 0; b < k; ++b) {
     exmap tangent;

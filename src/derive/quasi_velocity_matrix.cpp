@@ -18,7 +18,7 @@ bool linear_row(const ex& row, const Symbols& s, std::vector<ex>& coeffs, ex& of
   for (int i = 0; i < s.n; ++i) zero[s.qd[i]] = 0;
   Dependencies deps(std::vector<ex>(s.qd.begin(), s.qd.end()));
   for (int i = 0; i < s.n; ++i) {
-    coeffs[i] = row.diff(s.qd[i]);
+    coeffs[i] = partial(row, s.qd[i], &deps, i);
     // A coefficient free of every q' is linear as it stands; only one containing some q' needs
     // the (costly) check that those q' cancel.
     for (int j = 0; j < s.n; ++j)
@@ -61,12 +61,12 @@ class RankProbe {
     auto it = cache_.find(e);
     if (it == cache_.end()) {
       std::array<double, kTrials> v{};
-      for (int k = 0; k < kTrials; ++k) v[k] = evaluate(e, points_[k]);
+      for (int k = 0; k < kTrials; ++k) v[k] = evaluate_double(e, points_[k]);
       it = cache_.emplace(e, v).first;
     }
     return it->second[trial];
   }
-  std::array<exmap, kTrials> points_;
+  std::array<std::map<ex, double, ex_is_less>, kTrials> points_;
   std::unordered_map<ex, std::array<double, kTrials>, std::hash<ex>, ex_is_equal> cache_;
 };
 

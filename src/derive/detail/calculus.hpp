@@ -58,6 +58,30 @@ class DirectionalDerivative {
   Dependencies::Bits mask_;
 };
 
+// e.subs(m) for a map whose keys are symbols, memoized over the DAG: GiNaC's subs rebuilds a
+// shared sub-expression once per occurrence, and the E_i share most of theirs (the derivative
+// memo builds them so). One instance serves many expressions with the same map.
+class Substitution {
+ public:
+  explicit Substitution(GiNaC::exmap m) : map_(std::move(m)) {}
+  GiNaC::ex operator()(const GiNaC::ex& e);
+
+ private:
+  GiNaC::exmap map_;
+  ExMemo memo_;
+};
+
+// d e / d x, the same expression as e.diff(x) where the directional derivative supports e (sums,
+// products, powers, one-argument functions), else e.diff(x). GiNaC's diff raises and catches an
+// exception inside every sin and cos it meets (function::expl_derivative), about 170 000
+// instructions each: on constraint rows that was most of the derivation.
+GiNaC::ex partial(const GiNaC::ex& e, const GiNaC::symbol& x, Dependencies* deps = nullptr, size_t bit = 0);
+
+// e with the symbols of `values` replaced, in double precision (add, mul, power, sin, cos, tan,
+// exp, log); other nodes go through evalf. For the numerical rank probes, where CLN's
+// arbitrary-precision sine was the cost.
+double evaluate_double(const GiNaC::ex& e, const std::map<GiNaC::ex, double, GiNaC::ex_is_less>& values);
+
 // e.subs(cos(u)^2 == 1 - sin(u)^2, subs_options::algebraic), the same result without GiNaC's
 // pattern matcher (which cost more than the expansions around it).
 GiNaC::ex cos_squared_to_sine(const GiNaC::ex& e);
