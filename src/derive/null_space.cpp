@@ -31,13 +31,16 @@ void null_space_equations(MaggiSystem& S, const std::vector<ex>& p) {
       "space of a), LDL^T of Z^T M Z; no symbolic solve of a";
 
   // M_ij = d p_i / d q'_j: the q'' coefficients of E_i = d/dt p_i - dT/dq_i (Eq. 11).
+  // (partial and Substitution give the expressions of diff and subs, without their costs)
   S.M = matrix(n, n);
+  Dependencies deps(std::vector<ex>(S.qd.begin(), S.qd.end()));
   for (int i = 0; i < n; ++i)
-    for (int j = 0; j <= i; ++j) S.M(i, j) = S.M(j, i) = p[i].diff(S.qd[j]);
+    for (int j = 0; j <= i; ++j) S.M(i, j) = S.M(j, i) = partial(p[i], S.qd[j], &deps, j);
   exmap no_qdd;
   for (int i = 0; i < n; ++i) no_qdd[S.qdd[i]] = 0;
+  Substitution at_rest(no_qdd);
   S.h.clear();
-  for (int i = 0; i < n; ++i) S.h.push_back(S.E[i].subs(no_qdd) - S.Q[i]);
+  for (int i = 0; i < n; ++i) S.h.push_back(at_rest(S.E[i]) - S.Q[i]);
 
   // d/dt of each row along (q -> q', t -> 1) is its q''-free part: a q'' = gamma.
   exmap tangent;
