@@ -58,6 +58,18 @@ ex function_derivative(const ex& f) {
 // becomes cos(u)^(k mod 2) (1 - sin(u)^2)^(k div 2); like GiNaC's algebraic substitution, a power
 // whose base or exponent changed is not matched again.
 namespace {
+// f applied to each operand of e into ops; true when any operand changed.
+template <class F> bool map_operands(const ex& e, F& f, exvector& ops) {
+  bool changed = false;
+  ops.reserve(e.nops());
+  for (size_t i = 0; i < e.nops(); ++i) {
+    const ex term = e.op(i);  // op() of a sum or product may build a new node each call
+    ops.push_back(f(term));
+    changed = changed || !are_ex_trivially_equal(ops.back(), term);
+  }
+  return changed;
+}
+
 struct Cos2ToSin2 : map_function {
   ex operator()(const ex& e) override {
     switch (node_kind(e)) {
@@ -80,13 +92,7 @@ struct Cos2ToSin2 : map_function {
       case Node::mul: {
         // Rebuilt only when a term changed (expairseq::map always rebuilds).
         exvector ops;
-        bool changed = false;
-        for (size_t i = 0; i < e.nops(); ++i) {
-          const ex term = e.op(i);  // op() of a sum or product may build a new node each call
-          ops.push_back((*this)(term));
-          changed = changed || !are_ex_trivially_equal(ops.back(), term);
-        }
-        if (!changed) return e;
+        if (!map_operands(e, *this, ops)) return e;
         return is_a<add>(e) ? ex(add(ops)) : ex(mul(ops));
       }
       default: return e.map(*this);
@@ -160,13 +166,7 @@ ex Substitution::operator()(const ex& e) {
   ex r = e;
   if (kind == Node::add || kind == Node::mul || kind == Node::power || kind == Node::function) {
     exvector ops;
-    bool changed = false;
-    for (size_t i = 0; i < e.nops(); ++i) {
-      const ex term = e.op(i);  // op() of a sum or product may build a new node each call
-      ops.push_back((*this)(term));
-      changed = changed || !are_ex_trivially_equal(ops.back(), term);
-    }
-    if (changed) {
+    if (map_operands(e, *this, ops)) {
       if (kind == Node::add) r = add(ops);
       else if (kind == Node::mul) r = mul(ops);
       else if (kind == Node::power) r = pow(ops[0], ops[1]);
