@@ -3,6 +3,7 @@
 
 #include <array>
 #include <random>
+#include <sstream>
 #include <unordered_map>
 
 #include "derive/detail/calculus.hpp"
@@ -216,3 +217,39 @@ std::optional<QuasiVelocityMatrix> quasi_velocity_matrix(const ModelSpec& spec,
 }
 
 }  // namespace maggi::detail
+
+namespace maggi {
+
+using namespace GiNaC;
+
+// Each factor of the pivot that vanishes somewhere: cos(u) at u = pi/2 + k pi, sin(u) at u = k pi;
+// a number is no set at all. Anything else is reported as the equation EXPR = 0.
+std::string SingularSet::where() const {
+  std::vector<std::string> parts;
+  bool simple = true;
+  auto factor = [&](const ex& f) {
+    const bool pow_n = is_a<power>(f) && is_a<numeric>(f.op(1)) && ex_to<numeric>(f.op(1)).is_pos_integer();
+    const ex b = pow_n ? f.op(0) : f;
+    if (is_a<numeric>(b)) return;
+    if (is_a<function>(b) && b.nops() == 1 && is_a<symbol>(b.op(0))) {
+      std::ostringstream os;
+      os << b.op(0);
+      const std::string fn = ex_to<function>(b).get_name();
+      if (fn == "cos") return parts.push_back(os.str() + " = pi/2 + k pi");
+      if (fn == "sin") return parts.push_back(os.str() + " = k pi");
+    }
+    simple = false;
+  };
+  if (is_a<mul>(expression))
+    for (size_t i = 0; i < expression.nops(); ++i) factor(expression.op(i));
+  else
+    factor(expression);
+  std::ostringstream os;
+  os << expression << " = 0";
+  if (!simple || parts.empty()) return os.str();
+  std::string s;
+  for (size_t i = 0; i < parts.size(); ++i) s += (i ? " or " : "") + parts[i];
+  return s;
+}
+
+}  // namespace maggi
