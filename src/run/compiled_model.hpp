@@ -20,6 +20,9 @@ template <class S> struct Kernels {
   Vector kinematics = nullptr;            // qdot (n_coordinates)
   Vector constraint_residuals = nullptr;  // a qdot + a_t (n_constraints)
   Vector jacobian = nullptr;              // d(xdot)/dx, row-major (n_state x n_state)
+  // d(xdot)/du, row-major (n_state x n_inputs): the header's input_jacobian, else the shim's
+  // central differences in the inputs (input_jacobian_kind says which)
+  Vector input_jacobian = nullptr;
   S (*kinetic_energy)(S t, const S* x, const S* p, const S* u) = nullptr;
   S (*potential_energy)(S t, const S* x, const S* p, const S* u) = nullptr;  // 0 if the header has none
   // nullptr when the header lacks them:
@@ -44,6 +47,7 @@ struct CompiledModel {
   // say), or the shim's central differences when the header has no jacobian
   std::string jacobian_kind;
   bool analytic_jacobian = false;  // a jacobian that is not a difference quotient
+  std::string input_jacobian_kind;  // the header's input_jacobian_kind, or the shim's differences
   Kernels<double> f64;
   Kernels<long double> f80;
   std::string library_path;

@@ -145,3 +145,29 @@ TEST_CASE("the emitted sled header agrees with the hand-written one", "[contract
     for (int i = 0; i < 5; ++i) CHECK(close(double(fl[i]), fe[i]));
   }
 }
+
+TEST_CASE("input_jacobian: the shim's central differences in the inputs match the sled's (85)-(86)",
+          "[compile_cache]") {
+  // Sled, x = [x, y, phi, v, w], u = [X, Y, M]: m v' = m s w^2 + X cos(phi) + Y sin(phi) (85),
+  // (I) w' = -m s v w + M (86, with I the header's inertia about the contact point), so
+  // dv'/dX = cos(phi)/m, dv'/dY = sin(phi)/m, dw'/dM = 1/I, and q' does not depend on u.
+  auto model = emitted_model("models/sled.yaml");
+  REQUIRE(model->f64.input_jacobian);
+  REQUIRE(model->n_inputs == 3);
+  const double x[5] = {0.3, -0.2, 0.7, 1.1, -0.4};
+  const auto& p = model->default_parameters;  // m, I, s
+  const double u[3] = {0.5, -1.5, 2.0};
+  double B[5 * 3];
+  model->f64.input_jacobian(0.0, x, p.data(), u, B);
+  // xdot is linear in u: central differences are exact up to rounding of the step, about
+  // eps / cbrt(eps) ~ 4e-11 relative.
+  const double tol = 1e-9;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) CHECK(std::abs(B[i * 3 + j]) < tol);
+  CHECK(std::abs(B[3 * 3 + 0] - std::cos(x[2]) / p[0]) < tol);
+  CHECK(std::abs(B[3 * 3 + 1] - std::sin(x[2]) / p[0]) < tol);
+  CHECK(std::abs(B[3 * 3 + 2]) < tol);
+  CHECK(std::abs(B[4 * 3 + 0]) < tol);
+  CHECK(std::abs(B[4 * 3 + 1]) < tol);
+  CHECK(std::abs(B[4 * 3 + 2] - 1.0 / p[1]) < tol);
+}
