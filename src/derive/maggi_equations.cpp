@@ -244,29 +244,30 @@ std::optional<MaggiSystem> derive(const ModelSpec& spec, Diagnostics& d) {
 
   StepBuilder sb(S.steps);
   auto define = [&](const std::string& name, const ex& rhs) { return sb.define(name, rhs); };
-  auto plan_res = detail::plan_blocks(S.a, define);
+  lst config_syms{S.t};
+  for (const auto& q : S.q) config_syms.append(q);
+  auto plan_res = detail::plan_blocks(S.a, define, config_syms);
   if (!plan_res.plan) {
     int row = plan_res.bad_rows.empty() ? 0 : plan_res.bad_rows.front();
     SourceLoc l = row < S.m ? as->constraints[row].loc : spec.completion_loc;
-    if (plan_res.failure == detail::PlanFailure::block_too_large) {
-      d.error(l, fmt::format("a has a coupled block of {} rows; closed-form block inverses stop at {}",
-                             plan_res.bad_rows.size(), detail::kMaxClosedFormBlock),
-              "choose quasi-velocities that decouple (e.g. one per coordinate where possible)");
-    } else {
-      d.error(l, "the completed constraint matrix a is singular",
-              "the constraints and quasi-velocities must together determine every q' (Eq. 19)");
-    }
+    d.error(l, "the completed constraint matrix a is singular",
+            "the constraints and quasi-velocities must together determine every q' (Eq. 19)");
     return std::nullopt;
   }
   const auto& plan = *plan_res.plan;
-  lst config_syms{S.t};
-  for (const auto& q : S.q) config_syms.append(q);
   S.strategy = detail::describe(plan, config_syms);
+  // Every division of the solve that depends on q or t is a singular set: the q-dependent block
+  // determinants (in the Hadamard form their product is det a_D, Eq. 36) and any elimination pivot
+  // that had to depend on q. The summary's count (describe) is of the same list.
   for (size_t b = 0; b < plan.det.size(); ++b) {
-    if (detail::free_of(plan.det[b], config_syms)) continue;  // a parameter, e.g. the hitch length L_k
     std::string cols;
     for (int c : plan.cols[b]) cols += (cols.empty() ? "" : ", ") + spec.coordinates[c].name + "'";
-    if (!S.hadamard) S.singular.push_back({fmt::format("pivot determinant of a for {}", cols), plan.det[b]});
+    for (const auto& piv : plan.config_pivots[b])
+      S.singular.push_back({fmt::format("elimination pivot of the coupled block of a for {}", cols), piv});
+    if (detail::free_of(plan.det[b], config_syms)) continue;  // a parameter, e.g. the hitch length L_k
+    const std::string what = S.hadamard ? fmt::format("pivot of the dependent velocities {}", cols)
+                                        : fmt::format("pivot determinant of a for {}", cols);
+    S.singular.push_back({what, plan.det[b]});
   }
 
   const int n = S.n, m = S.m, k = S.k;
@@ -329,6 +330,22 @@ std::optional<MaggiSystem> derive(const ModelSpec& spec, Diagnostics& d) {
   for (int j = 0; j < m; ++j) {
     S.lambda0.push_back(y0[j].subs(sb.alias()));
     for (int b = 0; b < k; ++b) S.lambda_w(j, b) = y[b][j].subs(sb.alias());
+  }
+  if (S.hadamard) {
+    // a holds the model's rows C (no a_D^{-1} is formed); the reactions are reported for the
+    // normalized rows a_D^{-1} C of Eq. (40), whose multipliers are lambda_H = a_D^T lambda
+    // (sum_k lambda_k C^k = sum_k lambda_H,k (a_D^{-1} C)^k), so that lambda_k = E_k - Q_k (Eq. 54).
+    std::vector<ex> l0(m, 0);
+    matrix lw(m, k);
+    for (int j = 0; j < m; ++j)
+      for (int l = 0; l < m; ++l) {
+        const ex c = S.rows(l, S.dependent[j]);
+        if (c.is_zero()) continue;
+        l0[j] += c * S.lambda0[l];
+        for (int b = 0; b < k; ++b) lw(j, b) += c * S.lambda_w(l, b);
+      }
+    S.lambda0 = l0;
+    S.lambda_w = lw;
   }
   for (int j = 0; j < m; ++j) {
     ex row = S.a_t[j];

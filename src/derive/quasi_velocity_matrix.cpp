@@ -152,48 +152,24 @@ std::optional<QuasiVelocityMatrix> quasi_velocity_matrix(const ModelSpec& spec,
               "name one dependent coordinate per constraint (Eq. 36)");
       return std::nullopt;
     }
-    // Hadamard form (Eqs. 36-41): the constraint rows solved for the dependent velocities,
-    // omega^k = q'^k - sum b^k_i q'^i - b^k_{n+1}, i.e. the rows premultiplied by a_dep^{-1}.
-    matrix adep(m, m);
-    for (int k = 0; k < m; ++k)
-      for (int j = 0; j < m; ++j) adep(k, j) = rows[k][spec.dependent[j]];
-    ex det = trig_normalize(adep.determinant());
-    bool singular = det.is_zero();
-    if (!singular) {
-      std::vector<std::vector<ex>> dep_rows;
-      for (int k = 0; k < m; ++k) {
-        std::vector<ex> r(m);
-        for (int j = 0; j < m; ++j) r[j] = adep(k, j);
-        dep_rows.push_back(r);
-      }
-      singular = probe.rank(dep_rows, m) < m;
+    // Hadamard form (Eqs. 36-41): omega^k = q'^k - sum b^k_i q'^i - b^k_{n+1} are the rows
+    // premultiplied by a_D^{-1}. Premultiplying the constraint rows changes neither the columns
+    // m+1..n of A = a^{-1} (so neither q' nor Maggi's equations (35b)) nor the solvability, so a
+    // keeps the model's rows and a_D^{-1} is never formed: the block-triangular solve of a
+    // (block_solve.cpp) handles a_D as it handles any a, and only the reactions are mapped to the
+    // rows of Eq. (40) (maggi_equations.cpp).
+    std::vector<std::vector<ex>> dep_rows;
+    for (int k = 0; k < m; ++k) {
+      std::vector<ex> r(m);
+      for (int j = 0; j < m; ++j) r[j] = rows[k][spec.dependent[j]];
+      dep_rows.push_back(r);
     }
-    if (singular) {
+    if (probe.rank(dep_rows, m) < m) {
       std::string names;
       for (int j : spec.dependent) names += (names.empty() ? "" : ", ") + spec.coordinates[j].name + "'";
       d.error(spec.completion_loc, fmt::format("the constraints cannot be solved for {}: their pivot block is singular", names),
               "choose dependent velocities that the constraints determine (the m x m block of a must be nonsingular)");
       return std::nullopt;
-    }
-    matrix inv = adep.inverse();
-    std::vector<std::vector<ex>> hrows(m, std::vector<ex>(n, 0));
-    std::vector<ex> hoff(m, 0);
-    for (int k = 0; k < m; ++k) {
-      for (int i = 0; i < n; ++i) {
-        ex v = 0;
-        for (int l = 0; l < m; ++l) v += inv(k, l) * rows[l][i];
-        hrows[k][i] = normal(v);
-      }
-      ex v = 0;
-      for (int l = 0; l < m; ++l) v += inv(k, l) * offsets[l];
-      hoff[k] = normal(v);
-    }
-    rows = hrows;
-    offsets = hoff;
-    if (!is_a<numeric>(det)) {
-      std::string names;
-      for (int j : spec.dependent) names += (names.empty() ? "" : ", ") + spec.coordinates[j].name + "'";
-      out.singular.push_back({fmt::format("pivot of the dependent velocities {}", names), det});
     }
     std::vector<char> is_dep(n, 0);
     for (int j : spec.dependent) is_dep[j] = 1;

@@ -4,6 +4,11 @@
 // with its determinant trig-normalized, and the solve becomes forward (a z = r) or backward
 // (a^T y = v) substitution through named intermediates. The n-trailer's a is block triangular with
 // blocks of size 2 and 1, so this is linear in N and divides by nothing but the constants L_k.
+// A block of more than kMaxClosedFormBlock rows (a four-bar in the bars' Cartesian coordinates has
+// one of 6) is reduced by structured elimination: pivots free of q and t (the +-1 of a joint row in
+// x, y) are eliminated one at a time into a Schur complement until it is small enough for the
+// closed form; the inverse's entries become named intermediates, evaluated at run time. Only when
+// no such pivot is left is one that depends on q taken, and it is reported as a singular set.
 #pragma once
 #include <ginac/ginac.h>
 
@@ -20,9 +25,14 @@ struct BlockPlan {
   std::vector<std::vector<int>> rows, cols;  // per diagonal block, in forward-solve order
   std::vector<GiNaC::matrix> inverse;        // closed-form inverse of a[rows, cols]
   std::vector<GiNaC::ex> det;                // its trig-normalized determinant
+  // Structured elimination (blocks above kMaxClosedFormBlock rows): how many pivots were
+  // eliminated before the closed-form Schur complement (0 for a closed-form block), and the
+  // eliminated pivots that depend on q or t (each is divided by: a singular set of its own).
+  std::vector<int> eliminated;
+  std::vector<std::vector<GiNaC::ex>> config_pivots;
 };
 
-enum class PlanFailure { none, structurally_singular, singular_block, block_too_large };
+enum class PlanFailure { none, structurally_singular, singular_block };
 
 struct PlanResult {
   std::optional<BlockPlan> plan;
@@ -30,12 +40,14 @@ struct PlanResult {
   std::vector<int> bad_rows;  // rows involved in the failure
 };
 
+// Larger diagonal blocks are reduced by structured elimination (block_solve.cpp).
 inline constexpr int kMaxClosedFormBlock = 4;
 
 // `define(name, rhs)` turns rhs into a named intermediate (or returns it when trivial).
 using Define = std::function<GiNaC::ex(const std::string& name, const GiNaC::ex& rhs)>;
 
-PlanResult plan_blocks(const GiNaC::matrix& a, const Define& define);
+// config_syms: q and t, to tell pivots that depend on the configuration from parameters.
+PlanResult plan_blocks(const GiNaC::matrix& a, const Define& define, const GiNaC::lst& config_syms);
 
 // z = a^{-1} r (n values)
 std::vector<GiNaC::ex> solve(const GiNaC::matrix& a, const BlockPlan& plan, const std::vector<GiNaC::ex>& r,
