@@ -13,7 +13,8 @@ function(maggi_add_test name)
 endfunction()
 
 maggi_add_test(test_parse parse/test_invalid_models.cpp parse/test_expressions.cpp)
-maggi_add_test(test_derive derive/test_sled_symbolic.cpp derive/test_assemble.cpp)
+maggi_add_test(test_derive derive/test_sled_symbolic.cpp derive/test_assemble.cpp derive/test_hadamard.cpp)
+target_link_libraries(test_derive PRIVATE Eigen3::Eigen)
 maggi_add_test(test_emit emit/test_printers.cpp)
 
 # Emit headers at build time with the CLI itself, then compile a test against them.
@@ -48,7 +49,7 @@ endforeach()
 maggi_generate(headers ntrailer/ntrailer_N16.yaml --split-at 300)
 foreach(model sled.yaml sled_dependent.yaml ntrailer/ntrailer_N1.yaml ntrailer/ntrailer_N4.yaml
               sled_bodies.yaml cartesian_pendulum.yaml double_pendulum.yaml turntable_ball.yaml rolling_disk.yaml
-              diff_drive.yaml)
+              diff_drive.yaml vehicle.yaml vehicle_dependent.yaml fourbar_cartesian.yaml fourbar_cartesian_dependent.yaml)
   maggi_generate(headers ${model})
 endforeach()
 # A header specialized to a scene (no reactions, energy or residual code, d folded, three effects

@@ -6,6 +6,8 @@
 #include "diff_drive.hpp"
 #include "diff_drive_flat.hpp"
 #include "double_pendulum.hpp"
+#include "fourbar_cartesian.hpp"
+#include "fourbar_cartesian_dependent.hpp"
 #include "ntrailer_N1.hpp"
 #include "ntrailer_N16.hpp"
 #include "ntrailer_N4.hpp"
@@ -14,6 +16,8 @@
 #include "sled_bodies.hpp"
 #include "sled_dependent.hpp"
 #include "turntable_ball.hpp"
+#include "vehicle.hpp"
+#include "vehicle_dependent.hpp"
 // null-space variants
 #include "cartesian_pendulum_ns.hpp"
 #include "diff_drive_ns.hpp"
@@ -86,6 +90,10 @@ const std::vector<EmittedModel>& emitted_models() {
       MAGGI_TEST_MODEL(turntable_ball, "turntable_ball.yaml"),
       MAGGI_TEST_MODEL(rolling_disk, "rolling_disk.yaml"),
       MAGGI_TEST_MODEL(diff_drive, "diff_drive.yaml"),
+      MAGGI_TEST_MODEL(vehicle, "vehicle.yaml"),
+      MAGGI_TEST_MODEL(vehicle_dependent, "vehicle_dependent.yaml"),
+      MAGGI_TEST_MODEL(fourbar_cartesian, "fourbar_cartesian.yaml"),
+      MAGGI_TEST_MODEL(fourbar_cartesian_dependent, "fourbar_cartesian_dependent.yaml"),
   };
   return models;
 }

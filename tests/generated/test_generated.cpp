@@ -102,6 +102,9 @@ TEST_CASE("every emitted model agrees with the Routh-Voss multiplier formulation
         if (M.name == "sled_dependent") x[2] = d(-1.2, 1.2);  // away from its singular set
         if (M.name == "turntable_ball") x[3] = d(-1.2, 1.2);  // cos(b) = 0: the Euler angles' singular set
         if (M.name == "rolling_disk") x[3] = d(-1.2, 1.2);    // cos(theta) = 0: the disk flat, yaw = spin axis
+        if (M.name.rfind("vehicle", 0) == 0) x[4] = d(-1.2, 1.2);  // cos(delta) = 0: the front wheel across
+        if (M.name.rfind("fourbar", 0) == 0)  // sin(th2 - th3) = 0: coupler and rocker aligned
+          while (std::abs(std::sin(x[5] - x[8])) < 0.3) x[8] = d(-3, 3);
         for (int b = 0; b < M.k; ++b) x[M.n + b] = d(-2, 2);
         for (auto& pi : p) pi *= d(0.7, 1.4);  // perturbed defaults keep masses and lengths positive
         for (auto& ui : u) ui = d(-3, 3);
@@ -191,6 +194,10 @@ TEST_CASE("emitted Jacobian agrees with finite differences of rhs", "[generated]
       for (int trial = 0; trial < 5; ++trial) {
         std::vector<double> x(ns), p = M.parameter_defaults, u(M.n_inputs);
         for (auto& xi : x) xi = d(-1.2, 1.2);
+        // near sin(th2 - th3) = 0 the four-bar's rates grow like 1/sin^k and so does the
+        // differences' truncation error: keep the states where the check is meaningful
+        if (M.name.rfind("fourbar", 0) == 0)
+          while (std::abs(std::sin(x[5] - x[8])) < 0.5) x[8] = d(-3, 3);
         for (auto& ui : u) ui = d(-2, 2);
         std::vector<double> J(ns * ns), fd(ns * ns), fp(ns), fm(ns);
         M.jacobian(0.1, x.data(), p.data(), u.data(), J.data());
