@@ -67,6 +67,7 @@ target_include_directories(maggi_emitted_models PRIVATE ${MAGGI_GENERATED_DIR})
 target_link_libraries(maggi_emitted_models PRIVATE Eigen3::Eigen)
 target_compile_options(maggi_emitted_models PRIVATE ${MAGGI_STRICT_FLAGS} -O1)
 maggi_add_test(test_generated generated/test_generated.cpp generated/test_models.cpp generated/test_null_space.cpp generated/test_scaling.cpp
+  generated/test_hadamard.cpp
   support/routh_voss.cpp
   support/allocation_counter.cpp)
 target_link_libraries(test_generated PRIVATE maggi_emitted_models)
