@@ -5,8 +5,9 @@
 # turns fully, and coupler and rocker are never aligned while it does (the singular set
 # sin(th2 - th3) = 0 is outside the motion). Gravity along -y, a torque tau on the crank.
 # The joint rows couple x2, y2, th2, x3, y3, th3 into one diagonal block of a of 6 rows, solved by
-# structured elimination (README, "How the derivation avoids expression swell"). This file is the Hadamard form (Eqs. 36-43) with
-# th1' independent; everything but the completion is models/fourbar_cartesian.yaml.
+# structured elimination (README, "How the derivation avoids expression swell"). This file is the
+# Hadamard form (Eqs. 36-43) with th1' independent; everything but the completion is
+# models/fourbar_cartesian.yaml.
 # Reference: P. E. Nikravesh, "Computer-Aided Analysis of Mechanical Systems", Prentice Hall 1988,
 # Ch. 4-6 (absolute coordinates, revolute joint constraints).
 name: fourbar_cartesian_dependent
