@@ -161,3 +161,26 @@ TEST_CASE("Cartesian four-bar: RK4 through two crank turns stays on the joints a
     }
   }
 }
+
+TEST_CASE("vehicle at rest: the contact-height row carries the weight", "[generated][hadamard]") {
+  for (const char* name : {"vehicle", "vehicle_dependent"}) {
+    const EmittedModel& M = emitted_model(name);
+    REQUIRE(M.parameter_names[0] == "mc");
+    REQUIRE(M.parameter_names[6] == "mf");
+    REQUIRE(M.parameter_names[11] == "mw");
+    REQUIRE(M.parameter_names[16] == "g");
+    Draw d;
+    for (int trial = 0; trial < 50; ++trial) {
+      std::vector<double> x = draw_state(M, d), p = M.parameter_defaults, u(M.n_inputs, 0.0), lam(M.m);
+      for (int b = 0; b < M.k; ++b) x[M.n + b] = 0;  // at rest, no torques
+      M.reactions(0, x.data(), p.data(), u.data(), lam.data());
+      // With quasi-velocities, row 1 is z - r = 0 (holonomic rows come before rolling ones); its
+      // multiplier is the upward force on z, the weight of the four bodies. In the Hadamard form
+      // the rows are those of Eq. (40), one per dependent velocity (x, y, z, psi, phi_f), and
+      // lambda_z = E_z - Q_z (Eq. 54) is the same force. A handful of operations on O(100)
+      // values: 1e-12 relative.
+      const double weight = (p[0] + p[6] + 2 * p[11]) * p[16];
+      CHECK(lam[M.formulation_kind == "hadamard" ? 2 : 0] == Approx(weight).epsilon(1e-12));
+    }
+  }
+}
