@@ -8,6 +8,9 @@ is measured for that binary too, so the old Hadamard path (a_D^{-1} formed symbo
 compared in the same run. Never passes or fails on time; prints the load average before and after.
 
   bench/hadamard/run.py [--maggi-gen build/maggi-gen] [--before PATH] [--repeat 5] [--outdir DIR]
+                        [--timeout 120]
+The n-trailer pairs are models/ntrailer/ntrailer_N{4,8}.yaml with x' and th0' independent, written
+both ways into OUTDIR.
 """
 import argparse
 import json
@@ -21,14 +24,37 @@ PAIRS = [  # (quasi-velocities, Hadamard): the same bodies, constraints and forc
     ("vehicle", "vehicle_dependent"),
     ("fourbar_cartesian", "fourbar_cartesian_dependent"),
     ("sled", "sled_dependent"),  # different independent speeds (v, w vs x', phi')
+    ("ntrailer_q_N4", "ntrailer_dep_N4"),  # written into OUTDIR by ntrailer_pair
+    ("ntrailer_q_N8", "ntrailer_dep_N8"),
 ]
 
 
-def run(gen, model, outdir, tag):
+def ntrailer_pair(n, outdir):
+    """models/ntrailer/ntrailer_N{n}.yaml with the independent speeds x' and th0', once as
+    quasi-velocities and once as dependent: [y, th1, ..., thN] (the Hadamard form)."""
+    with open(os.path.join(ROOT, "models", "ntrailer", f"ntrailer_N{n}.yaml")) as f:
+        text = f.read()
+    body = text[: text.index("quasi_velocities:")]
+    quasi = body.replace(f"name: ntrailer_N{n}", f"name: ntrailer_q_N{n}") + \
+        "quasi_velocities:\n  xd: \"x'\"\n  w: \"th0'\"\n"
+    dep = body.replace(f"name: ntrailer_N{n}", f"name: ntrailer_dep_N{n}") + \
+        "dependent: [y, " + ", ".join(f"th{i}" for i in range(1, n + 1)) + "]\n"
+    for name, t in ((f"ntrailer_q_N{n}", quasi), (f"ntrailer_dep_N{n}", dep)):
+        with open(os.path.join(outdir, name + ".yaml"), "w") as f:
+            f.write(t)
+
+
+def run(gen, model, outdir, tag, timeout):
     stats = os.path.join(outdir, f"{model}_{tag}.json")
     out = os.path.join(outdir, f"{model}_{tag}.hpp")
-    r = subprocess.run([gen, os.path.join(ROOT, "models", model + ".yaml"), "-q", "-o", out, "--stats", stats],
-                       capture_output=True, text=True)
+    path = os.path.join(ROOT, "models", model + ".yaml")
+    if model.startswith("ntrailer_"):
+        path = os.path.join(outdir, model + ".yaml")
+    try:
+        r = subprocess.run([gen, path, "-q", "-o", out, "--stats", stats], capture_output=True, text=True,
+                           timeout=timeout)
+    except subprocess.TimeoutExpired:
+        return None, f"timed out after {timeout} s"
     if r.returncode != 0:
         return None, r.stderr.strip().splitlines()[0] if r.stderr else "failed"
     with open(stats) as f:
@@ -41,8 +67,11 @@ def main():
     ap.add_argument("--before", default=None)
     ap.add_argument("--repeat", type=int, default=5)
     ap.add_argument("--outdir", default=os.path.join(ROOT, "build-bench", "hadamard"))
+    ap.add_argument("--timeout", type=float, default=120, help="seconds per maggi-gen run")
     a = ap.parse_args()
     os.makedirs(a.outdir, exist_ok=True)
+    for n in (4, 8):
+        ntrailer_pair(n, a.outdir)
     print("load before:", open("/proc/loadavg").read().split()[:3])
     binaries = [("this", a.maggi_gen)] + ([("before", a.before)] if a.before else [])
     rows = []
@@ -52,7 +81,9 @@ def main():
             errors = {}
             for _ in range(a.repeat):
                 for model in (quasi, dep):  # alternate, so both see the same load
-                    s, err = run(gen, model, a.outdir, tag)
+                    if model in errors:
+                        continue  # a failure or a time-out repeats: once is enough
+                    s, err = run(gen, model, a.outdir, tag, a.timeout)
                     if s is None:
                         errors[model] = err
                     else:

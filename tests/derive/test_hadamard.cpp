@@ -8,6 +8,8 @@
 
 #include <chrono>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <random>
 
 #include "derive/derive.hpp"
@@ -127,6 +129,34 @@ TEST_CASE("Hadamard and quasi-velocity forms of one model cost the same", "[deri
       // the same a (the model's rows, then the independent q' in coordinate order): the same plan
       CHECK(H.sys.strategy == Q.sys.strategy);
       CHECK(H.sys.singular.size() == Q.sys.singular.size());
+    }
+  }
+}
+
+TEST_CASE("the n-trailer with x', th0' independent: Hadamard and quasi-velocity forms cost the same",
+          "[derive][hadamard]") {
+  // a_D = the rows' columns y, th1..thN: lower triangular with cos(th0) and -L_k on the diagonal.
+  // Forming its inverse symbolically (the old path) took > 300 s at N = 8; solved by blocks, the
+  // two forms are the same a.
+  for (int N : {4, 8}) {
+    DYNAMIC_SECTION("N = " << N) {
+      std::ifstream in(std::string(MAGGI_SOURCE_DIR) + "/models/ntrailer/ntrailer_N" + std::to_string(N) + ".yaml");
+      std::stringstream ss;
+      ss << in.rdbuf();
+      const std::string text = ss.str(), body = text.substr(0, text.find("quasi_velocities:"));
+      std::string dependent = "dependent: [y";
+      for (int i = 1; i <= N; ++i) dependent += ", th" + std::to_string(i);
+      Derived Q = derive_text(body + "quasi_velocities:\n  xd: \"x'\"\n  w: \"th0'\"\n", "q.yaml");
+      Derived H = derive_text(body + dependent + "]\n", "h.yaml");
+      REQUIRE(H.sys.hadamard);
+      const int ops_q = maggi::optimize(Q.sys).rhs.ops, ops_h = maggi::optimize(H.sys).rhs.ops;
+      WARN("n-trailer N = " << N << ": rhs ops " << ops_h << " (Hadamard) vs " << ops_q << " (quasi-velocities); derive "
+                            << H.derive_s << " s vs " << Q.derive_s << " s");
+      CHECK(ops_h <= 1.5 * ops_q);
+      CHECK(ops_q <= 1.5 * ops_h);
+      REQUIRE(H.sys.singular.size() == 1);  // cos(th0): the tractor across x
+      CHECK(H.sys.strategy.find("1 pivot determinant depends on q") != std::string::npos);
+      check_kinematics(H, 3);
     }
   }
 }
