@@ -15,6 +15,7 @@ endfunction()
 maggi_add_test(test_parse parse/test_invalid_models.cpp parse/test_expressions.cpp)
 maggi_add_test(test_derive derive/test_sled_symbolic.cpp derive/test_assemble.cpp)
 maggi_add_test(test_emit emit/test_printers.cpp)
+maggi_add_test(test_optimize optimize/test_cse.cpp)
 
 # Emit headers at build time with the CLI itself, then compile a test against them.
 set(MAGGI_GENERATED_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)

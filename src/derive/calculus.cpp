@@ -250,12 +250,12 @@ int ops_of(const ex& e, ExSet& seen) {
   if (split_coeff(e, c, rest)) {
     return (c == -1 ? 0 : 1) + ops_of(rest, seen);
   }
-  if (is_a<add>(e) || is_a<mul>(e)) {
+  if (const Node k = node_kind(e); k == Node::add || k == Node::mul) {
     n = static_cast<int>(e.nops()) - 1;
     for (size_t i = 0; i < e.nops(); ++i) n += ops_of(e.op(i), seen);
     return n;
   }
-  if (is_a<power>(e)) return 1 + ops_of(e.op(0), seen) + ops_of(e.op(1), seen);
+  if (node_kind(e) == Node::power) return 1 + ops_of(e.op(0), seen) + ops_of(e.op(1), seen);
   n = 1;
   for (size_t i = 0; i < e.nops(); ++i) n += ops_of(e.op(i), seen);
   return n;

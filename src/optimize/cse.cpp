@@ -13,6 +13,8 @@ using namespace GiNaC;
 namespace {
 
 using detail::is_leaf;
+using detail::Node;
+using detail::node_kind;
 using detail::split_coeff;
 
 using ExCount = std::unordered_map<ex, int, std::hash<ex>, ex_is_equal>;
@@ -62,15 +64,15 @@ class Cse {
     ex rest;
     if (split_coeff(e, c, rest)) {
       r = c * rebuild(rest);
-    } else if (is_a<add>(e)) {
+    } else if (node_kind(e) == Node::add) {
       exvector v;
       for (size_t i = 0; i < e.nops(); ++i) v.push_back(rebuild(e.op(i)));
       r = add(v);
-    } else if (is_a<mul>(e)) {
+    } else if (node_kind(e) == Node::mul) {
       exvector v;
       for (size_t i = 0; i < e.nops(); ++i) v.push_back(rebuild(e.op(i)));
       r = mul(v);
-    } else if (is_a<power>(e)) {
+    } else if (node_kind(e) == Node::power) {
       r = pow(rebuild(e.op(0)), rebuild(e.op(1)));
     } else {
       struct Child : map_function {
@@ -99,7 +101,7 @@ class Cse {
 };
 
 void collect_symbols(const ex& e, ExSet& seen, std::unordered_set<std::string>& names, ExSet& syms) {
-  if (is_a<symbol>(e)) {
+  if (node_kind(e) == Node::symbol) {
     syms.insert(e);
     return;
   }
@@ -142,15 +144,15 @@ class PairFactoring {
   static std::vector<ex> parts(const ex& e, bool products) {
     std::vector<ex> v;
     for (size_t i = 0; i < e.nops(); ++i)
-      if (!(products && is_a<numeric>(e.op(i)))) v.push_back(e.op(i));
-    if (!products && is_a<numeric>(v.back())) v.pop_back();  // the constant of a sum
+      if (!(products && node_kind(e.op(i)) == Node::numeric)) v.push_back(e.op(i));
+    if (!products && node_kind(v.back()) == Node::numeric) v.pop_back();  // the constant of a sum
     return v;
   }
 
   void collect(const ex& e, bool products, ExSet& seen, std::unordered_map<Pair, int, PairHash, PairEq>& count) {
     if (is_leaf(e) || !seen.insert(e).second) return;
     for (size_t i = 0; i < e.nops(); ++i) collect(e.op(i), products, seen, count);
-    if (products ? !is_a<mul>(e) : !is_a<add>(e)) return;
+    if (products ? node_kind(e) != Node::mul : node_kind(e) != Node::add) return;
     auto v = parts(e, products);
     if (v.size() > 12) return;  // pairs of long nodes cost more to count than they save
     std::sort(v.begin(), v.end(), ex_is_less());
@@ -162,37 +164,68 @@ class PairFactoring {
     if (is_leaf(e)) return e;
     if (auto it = memo.find(e); it != memo.end()) return it->second;
     exvector ops;
-    for (size_t i = 0; i < e.nops(); ++i) ops.push_back(replace(e.op(i), products, memo));
+    ops.reserve(e.nops());
+    bool same = true;  // no operand rewritten: e itself (rebuilding it would give an equal node, slowly)
+    for (size_t i = 0; i < e.nops(); ++i) {
+      ops.push_back(replace(e.op(i), products, memo));
+      same = same && ops.back().is_equal(e.op(i));  // by value: a sum's terms are rebuilt by op()
+    }
     ex r;
-    if (is_a<add>(e)) r = add(ops);
-    else if (is_a<mul>(e)) r = mul(ops);
-    else if (is_a<GiNaC::power>(e)) r = pow(ops[0], ops[1]);
+    if (same) r = e;
+    else if (node_kind(e) == Node::add) r = add(ops);
+    else if (node_kind(e) == Node::mul) r = mul(ops);
+    else if (node_kind(e) == Node::power) r = pow(ops[0], ops[1]);
     else {
-      struct Same : map_function {
-        ex operator()(const ex& x) override { return x; }
-      } same;
-      r = e.nops() == 1 ? e.subs(e.op(0) == ops[0]) : e.map(same);
+      // a function of its rewritten arguments, in order
+      struct Args : map_function {
+        const exvector& v;
+        size_t i = 0;
+        explicit Args(const exvector& x) : v(x) {}
+        ex operator()(const ex&) override { return v[i++]; }
+      } args(ops);
+      r = e.map(args);
     }
-    if (products ? is_a<mul>(r) : is_a<add>(r)) {
-      for (const auto& [pair, sym] : chosen_) {
-        ExSet have;
-        for (size_t i = 0; i < r.nops(); ++i) have.insert(r.op(i));
-        if (!have.count(pair.first) || !have.count(pair.second)) continue;
-        exvector rest;
-        bool used_a = false, used_b = false;
-        for (size_t i = 0; i < r.nops(); ++i) {
-          const ex& x = r.op(i);
-          if (!used_a && x.is_equal(pair.first)) used_a = true;
-          else if (!used_b && x.is_equal(pair.second)) used_b = true;
-          else rest.push_back(x);
-        }
-        rest.push_back(sym);
-        r = products ? ex(mul(rest)) : ex(add(rest));
-        if (products ? !is_a<mul>(r) : !is_a<add>(r)) break;
-      }
-    }
+    if (products ? node_kind(r) == Node::mul : node_kind(r) == Node::add) r = apply_chosen(r, products);
     memo.emplace(e, r);
     return r;
+  }
+
+  // The chosen pairs are disjoint, so each operand belongs to at most one: a pair applies to a
+  // node when both its operands are among the node's (looked up by operand, not by scanning the
+  // chosen pairs, which would make the pass quadratic in the kernel).
+  ex apply_chosen(const ex& r, bool products) {
+    std::vector<std::pair<size_t, size_t>> hit;  // (chosen pair, operand index of r)
+    for (size_t i = 0; i < r.nops(); ++i)
+      if (auto it = member_.find(r.op(i)); it != member_.end()) hit.push_back({it->second, i});
+    if (hit.size() < 2) return r;
+    std::sort(hit.begin(), hit.end());
+    std::vector<bool> drop(r.nops(), false);
+    exvector rest;
+    for (size_t h = 0; h + 1 < hit.size(); ++h) {
+      if (hit[h].first != hit[h + 1].first) continue;
+      drop[hit[h].second] = drop[hit[h + 1].second] = true;
+      rest.push_back(chosen_[hit[h].first].second);
+      ++h;
+    }
+    if (rest.empty()) return r;
+    for (size_t i = 0; i < r.nops(); ++i)
+      if (!drop[i]) rest.push_back(r.op(i));
+    return products ? ex(mul(rest)) : ex(add(rest));
+  }
+
+  // 1 + the index in the body of the last temporary e reads (0: none), memoized over the DAG.
+  size_t last_use(const ex& e, const std::unordered_map<ex, size_t, std::hash<ex>, ex_is_equal>& position,
+                  std::unordered_map<ex, size_t, std::hash<ex>, ex_is_equal>& memo) {
+    if (node_kind(e) == Node::symbol) {
+      auto it = position.find(e);
+      return it == position.end() ? 0 : it->second;
+    }
+    if (is_leaf(e)) return 0;
+    if (auto it = memo.find(e); it != memo.end()) return it->second;
+    size_t at = 0;
+    for (size_t i = 0; i < e.nops(); ++i) at = std::max(at, last_use(e.op(i), position, memo));
+    memo.emplace(e, at);
+    return at;
   }
 
   bool one_round(bool products) {
@@ -212,7 +245,9 @@ class PairFactoring {
     // Disjoint pairs only in one round, so each node is rewritten consistently.
     ExSet taken;
     chosen_.clear();
-    std::unordered_map<ex, size_t, std::hash<ex>, ex_is_equal> position;  // where each temporary is defined
+    member_.clear();
+    // where each temporary is defined (1 + its index in the body), and last_use's memo
+    std::unordered_map<ex, size_t, std::hash<ex>, ex_is_equal> position, last;
     for (size_t i = 0; i < k_.body.size(); ++i) position[k_.body[i].lhs] = i + 1;
     std::vector<std::pair<size_t, Assignment>> inserts;
     for (const auto& [c, p] : best) {
@@ -220,53 +255,59 @@ class PairFactoring {
       taken.insert(p.first);
       taken.insert(p.second);
       symbol t(fmt::format("p{}_", counter_++));
+      member_.emplace(p.first, chosen_.size());
+      member_.emplace(p.second, chosen_.size());
       chosen_.push_back({p, t});
-      size_t at = 0;
-      ExSet syms, seen2;
-      for (const ex& side : {p.first, p.second}) gather(side, seen2, syms);
-      for (const auto& sy : syms)
-        if (auto it = position.find(sy); it != position.end()) at = std::max(at, it->second);
+      size_t at = std::max(last_use(p.first, position, last), last_use(p.second, position, last));
       inserts.push_back({at, {t, products ? p.first * p.second : p.first + p.second}});
     }
     ExMap memo;
+    // The operation count decides; only the rewritten expressions are counted again.
     std::vector<Assignment> body;
+    std::vector<int> body_ops;
     std::stable_sort(inserts.begin(), inserts.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
     size_t next = 0;
     for (size_t i = 0; i <= k_.body.size(); ++i) {
-      while (next < inserts.size() && inserts[next].first == i) body.push_back(inserts[next++].second);
-      if (i < k_.body.size()) body.push_back({k_.body[i].lhs, replace(k_.body[i].rhs, products, memo)});
+      for (; next < inserts.size() && inserts[next].first == i; ++next) {
+        body_ops.push_back(count_ops(inserts[next].second.rhs));
+        body.push_back(std::move(inserts[next].second));
+      }
+      if (i == k_.body.size()) break;
+      ex r = replace(k_.body[i].rhs, products, memo);
+      body_ops.push_back(r.is_equal(k_.body[i].rhs) ? body_ops_[i] : count_ops(r));
+      body.push_back({k_.body[i].lhs, r});
     }
-    for (auto& o : k_.outputs) o = replace(o, products, memo);
-    int before = k_.ops, after = 0;
-    for (const auto& a : body) after += count_ops(a.rhs);
-    for (const auto& o : k_.outputs) after += count_ops(o);
-    if (after >= before) {
-      // no saving: undo (the outputs were rewritten in place)
-      k_.outputs = saved_outputs_;
-      return false;
+    std::vector<ex> outputs;
+    std::vector<int> out_ops;
+    for (size_t i = 0; i < k_.outputs.size(); ++i) {
+      outputs.push_back(replace(k_.outputs[i], products, memo));
+      out_ops.push_back(outputs.back().is_equal(k_.outputs[i]) ? out_ops_[i] : count_ops(outputs.back()));
     }
+    int after = 0;
+    for (int c : body_ops) after += c;
+    for (int c : out_ops) after += c;
+    if (after >= k_.ops) return false;  // no saving: the kernel stays as it was
     k_.body = std::move(body);
+    k_.outputs = std::move(outputs);
+    body_ops_ = std::move(body_ops);
+    out_ops_ = std::move(out_ops);
     k_.ops = after;
-    saved_outputs_ = k_.outputs;
     return true;
   }
 
-  static void gather(const ex& e, ExSet& seen, ExSet& out) {
-    if (is_a<symbol>(e)) {
-      out.insert(e);
-      return;
-    }
-    if (is_leaf(e) || !seen.insert(e).second) return;
-    for (size_t i = 0; i < e.nops(); ++i) gather(e.op(i), seen, out);
-  }
-
  public:
-  void start() { saved_outputs_ = k_.outputs; }
+  void start() {
+    body_ops_.clear();
+    out_ops_.clear();
+    for (const auto& a : k_.body) body_ops_.push_back(count_ops(a.rhs));
+    for (const auto& o : k_.outputs) out_ops_.push_back(count_ops(o));
+  }
 
  private:
   Kernel& k_;
   std::vector<std::pair<Pair, symbol>> chosen_;
-  std::vector<ex> saved_outputs_;
+  std::unordered_map<ex, size_t, std::hash<ex>, ex_is_equal> member_;  // operand -> its chosen pair
+  std::vector<int> body_ops_, out_ops_;  // count_ops of each assignment and output
   int counter_ = 0;
 };
 

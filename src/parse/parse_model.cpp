@@ -373,10 +373,15 @@ class ModelParser {
       f.value = 0;
     } else {
       f.value = std::get<GiNaC::ex>(r);
-      // which effect (or the always-on model, -1) uses which parameters and inputs
+      // which effect (or the always-on model, -1) uses which parameters and inputs; the
+      // expression's symbols are gathered once (a has() per parameter made parsing cubic in N
+      // for the n-trailer: O(parameters x size of T))
+      std::set<GiNaC::ex, GiNaC::ex_is_less> present;
+      for (auto it = f.value.preorder_begin(); it != f.value.preorder_end(); ++it)
+        if (GiNaC::is_a<GiNaC::symbol>(*it)) present.insert(*it);
       for (const auto& [name, entry] : ctx_.symbols)
         if ((entry.kind == SymbolEntry::Kind::parameter || entry.kind == SymbolEntry::Kind::input) &&
-            f.value.has(entry.value))
+            (GiNaC::is_a<GiNaC::symbol>(entry.value) ? present.count(entry.value) > 0 : f.value.has(entry.value)))
           used_by_[current_effect_].insert(name);
     }
     return f;

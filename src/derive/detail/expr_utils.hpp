@@ -32,15 +32,16 @@ inline Node node_kind(const GiNaC::ex& e) {
 }
 
 inline bool is_leaf(const GiNaC::ex& e) {
-  return GiNaC::is_a<GiNaC::symbol>(e) || GiNaC::is_a<GiNaC::numeric>(e) || GiNaC::is_a<GiNaC::constant>(e);
+  const Node k = node_kind(e);
+  return k == Node::symbol || k == Node::numeric || k == Node::constant;
 }
 
 // A product's numeric coefficient, split off so that 2*x*y and -x*y share x*y.
 inline bool split_coeff(const GiNaC::ex& e, GiNaC::numeric& c, GiNaC::ex& rest) {
   using namespace GiNaC;
-  if (!is_a<mul>(e)) return false;
+  if (node_kind(e) != Node::mul) return false;
   const ex& last = e.op(e.nops() - 1);
-  if (!is_a<numeric>(last)) return false;
+  if (node_kind(last) != Node::numeric) return false;
   c = ex_to<numeric>(last);
   rest = e / c;
   return true;
