@@ -267,44 +267,66 @@ def cases_file(path, spec, n_state, seed, n_random=20):
     open(path, 'w').write('\n'.join(lines) + '\n')
 
 
-def run_maggi(model, bin_, outdir, harness, sympy_so=None, hand=False, reps=5):
+def maggi_process(model, bin_, outdir, tag='', reps=5):
+    """The maggi-gen process alone (model -> header): per-stage times from --stats (median of
+    `reps` processes when the first takes < 10 s), process wall and peak RSS. Keys get the
+    prefix `maggi{tag}_`; returns (row dict, header path) or (row with maggi{tag}_error, None)."""
     spec = load_yaml(model)
     name = spec['name']
-    md = os.path.join(outdir, 'maggi')
+    md = os.path.join(outdir, 'maggi' + tag)
     logs = os.path.join(outdir, 'logs')
     os.makedirs(md, exist_ok=True)
     hpp = os.path.join(md, f'{name}.hpp')
     stats_f = os.path.join(md, f'{name}.stats.json')
-    r = dict(model=os.path.relpath(model, ROOT))
-    log(f'maggi-gen {name}: {os.path.relpath(model, ROOT)}')
+    k = lambda x: f'maggi{tag}_{x}'
+    r = {}
+    log(f'maggi-gen{tag.replace("_", " ")} {name}: {os.path.relpath(model, ROOT)} ({bin_})')
     runs = []
     while True:
-        tv = os.path.join(logs, f'maggi_{name}.time')
-        rc, wall = run_timed([bin_] + QUIET + [model, '-o', hpp, '--stats', stats_f], tv,
-                             os.path.join(logs, f'maggi_{name}.log'))
+        tv = os.path.join(logs, f'maggi{tag}_{name}.time')
+        lf = os.path.join(logs, f'maggi{tag}_{name}.log')
+        rc, wall = run_timed([bin_] + QUIET + [model, '-o', hpp, '--stats', stats_f], tv, lf)
         if rc != 0:
-            tail = open(os.path.join(logs, f'maggi_{name}.log')).read()[-600:]
-            log(f'  FAILED rc={rc}: {tail}')
-            r['maggi_error'] = f'maggi-gen rc={rc}'
-            return r
+            log(f'  FAILED rc={rc}: {open(lf).read()[-600:]}')
+            r[k('error')] = f'maggi-gen rc={rc}'
+            return r, None
         st = json.load(open(stats_f))
         st['wall_s'] = wall
         st['time_v_rss'] = time_v(tv)[0]
         runs.append(st)
         if len(runs) >= repeat_rule(runs[0]['wall_s'], 10.0, reps):
             break
-    med = lambda k: statistics.median([x[k] for x in runs]) if k in runs[0] else None
-    r.update(maggi_runs=len(runs), maggi_parse_s=med('parse_s'), maggi_derive_only_s=med('derive_s'),
-             maggi_optimize_s=med('optimize_s'), maggi_emit_s=med('emit_s'),
-             maggi_total_s=med('total_s'), maggi_wall_s=med('wall_s'),
-             maggi_ops_after_cse=runs[0].get('ops_after_cse'),
-             maggi_rss=med('peak_rss_bytes'), maggi_time_v_rss=med('time_v_rss'),
-             maggi_strategy=runs[0].get('strategy'), n=runs[0].get('n'), m=runs[0].get('m'),
+    med = lambda x: statistics.median([y[x] for y in runs]) if x in runs[0] else None
+    r.update({k('runs'): len(runs), k('parse_s'): med('parse_s'), k('derive_only_s'): med('derive_s'),
+              k('optimize_s'): med('optimize_s'), k('emit_s'): med('emit_s'),
+              k('total_s'): med('total_s'), k('wall_s'): med('wall_s'),
+              k('ops_after_cse'): runs[0].get('ops_after_cse'),
+              k('ops_all_kernels'): runs[0].get('ops_all_kernels'),
+              k('rss'): med('peak_rss_bytes'), k('time_v_rss'): med('time_v_rss'),
+              k('load1_after'): os.getloadavg()[0]})
+    if r[k('parse_s')] is not None and r[k('derive_only_s')] is not None:
+        r[k('derive_s')] = r[k('parse_s')] + r[k('derive_only_s')]
+    log(f'  {len(runs)} run(s): parse {fmt(r[k("parse_s")])}, derive {fmt(r[k("derive_only_s")])}, '
+        f'optimize {fmt(r[k("optimize_s")])}, emit {fmt(r[k("emit_s")])} s; wall '
+        f'{fmt(r[k("wall_s")])} s; peak RSS {fmt((r[k("rss")] or 0) / 2**20)} MB; '
+        f'ops after cse {r[k("ops_after_cse")]}')
+    return r, hpp
+
+
+def run_maggi(model, bin_, outdir, harness, sympy_so=None, hand=False, reps=5, stages_only=False):
+    spec = load_yaml(model)
+    name = spec['name']
+    md = os.path.join(outdir, 'maggi')
+    r = dict(model=os.path.relpath(model, ROOT))
+    pr, hpp = maggi_process(model, bin_, outdir, reps=reps)
+    r.update(pr)
+    if hpp is None:
+        return r
+    st = json.load(open(os.path.join(md, f'{name}.stats.json')))
+    r.update(maggi_strategy=st.get('strategy'), n=st.get('n'), m=st.get('m'),
              header_bytes=os.path.getsize(hpp))
-    if r['maggi_parse_s'] is not None and r['maggi_derive_only_s'] is not None:
-        r['maggi_derive_s'] = r['maggi_parse_s'] + r['maggi_derive_only_s']
-    log(f'  {len(runs)} run(s): derive {fmt(r.get("maggi_derive_s"))} s, wall '
-        f'{fmt(r["maggi_wall_s"])} s, ops after cse {r["maggi_ops_after_cse"]}')
+    if stages_only:
+        return r
 
     # g++ -O2 of the translation unit around the header (anchor rule: up to 5 when < 2 s)
     tu_o = os.path.join(md, f'{name}.rhs_tu.o')
@@ -370,6 +392,12 @@ COLUMNS = [
     'check_vs_sympy', 'check_vs_hand', 'sympy_verify_rel_err',
     'maggi_parse_s', 'maggi_derive_only_s', 'maggi_optimize_s', 'maggi_emit_s', 'maggi_total_s',
     'maggi_wall_s', 'maggi_gxx_s', 'maggi_runs', 'maggi_time_v_rss_mb', 'maggi_strategy',
+    'maggi_ops_all_kernels', 'maggi_load1_after',
+    'maggi_before_parse_s', 'maggi_before_derive_only_s', 'maggi_before_optimize_s',
+    'maggi_before_emit_s', 'maggi_before_total_s', 'maggi_before_wall_s', 'maggi_before_peak_rss_mb',
+    'maggi_before_ops_after_cse', 'maggi_before_ops_all_kernels', 'maggi_before_runs',
+    'maggi_before_load1_after', 'ratio_optimize_before_over_after', 'ratio_wall_before_over_after',
+    'maggi_before_error',
     'header_bytes',
     'sympy_codegen_s', 'sympy_gcc_s', 'sympy_to_symbols_s', 'sympy_ops_before_cse',
     'sympy_ops_Mf_after_cse', 'sympy_process_wall_s', 'sympy_reused',
@@ -389,6 +417,10 @@ def finish_row(r):
     r['sympy_peak_rss_mb'] = mb('sympy_rss')
     r['maggi_peak_rss_mb'] = mb('maggi_rss')
     r['maggi_time_v_rss_mb'] = mb('maggi_time_v_rss')
+    r['maggi_before_peak_rss_mb'] = mb('maggi_before_rss')
+    r['ratio_optimize_before_over_after'] = ratio(r.get('maggi_before_optimize_s'),
+                                                  r.get('maggi_optimize_s'))
+    r['ratio_wall_before_over_after'] = ratio(r.get('maggi_before_wall_s'), r.get('maggi_wall_s'))
     r['ratio_derive'] = ratio(r.get('sympy_derive_s'), r.get('maggi_derive_s'))
     r['ratio_model_to_rhs'] = ratio(r.get('sympy_model_to_rhs_s'), r.get('maggi_model_to_rhs_s'))
     r['ratio_ops'] = ratio(r.get('sympy_ops_after_cse'), r.get('maggi_ops_after_cse'))
@@ -422,6 +454,27 @@ def tables(rows):
             'sympy_rhs_harness_ns', 'maggi_rhs_ns', 'hand_rhs_ns',
             'ratio_rhs_sympy_harness_over_maggi', 'ratio_rhs_maggi_over_hand')]
             + [fmt(r.get('check_vs_sympy'), 2), fmt(r.get('check_vs_hand'), 2)]) + ' |')
+    out += ['', 'maggi-gen stages, model -> header (s; median of the processes; peak RSS MB)', '',
+            '| system | parse | derive | optimize | emit | process wall | peak RSS | ops after CSE '
+            '| all kernels |', '|---|---|---|---|---|---|---|---|---|']
+    for r in rows:
+        if r.get('maggi_wall_s') is not None:
+            out.append('| ' + ' | '.join([lab(r)] + [fmt(r.get(k)) for k in (
+                'maggi_parse_s', 'maggi_derive_only_s', 'maggi_optimize_s', 'maggi_emit_s',
+                'maggi_wall_s', 'maggi_peak_rss_mb', 'maggi_ops_after_cse',
+                'maggi_ops_all_kernels')]) + ' |')
+    if any(r.get('maggi_before_wall_s') is not None for r in rows):
+        out += ['', 'The same, --maggi-gen-before binary, measured beside it in this run '
+                '(ratio = before / after)', '',
+                '| system | parse | derive | optimize | emit | process wall | peak RSS | ops after CSE '
+                '| all kernels | optimize ratio | wall ratio |', '|---|---|---|---|---|---|---|---|---|---|---|']
+        for r in rows:
+            if r.get('maggi_before_wall_s') is not None:
+                out.append('| ' + ' | '.join([lab(r)] + [fmt(r.get(k)) for k in (
+                    'maggi_before_parse_s', 'maggi_before_derive_only_s', 'maggi_before_optimize_s',
+                    'maggi_before_emit_s', 'maggi_before_wall_s', 'maggi_before_peak_rss_mb',
+                    'maggi_before_ops_after_cse', 'maggi_before_ops_all_kernels',
+                    'ratio_optimize_before_over_after', 'ratio_wall_before_over_after')]) + ' |')
     return '\n'.join(out)
 
 
@@ -494,8 +547,15 @@ def main():
                     help='also run SymPy at N = 8 (about 10 minutes without lambdify)')
     ap.add_argument('--sympy-n', type=int, nargs='+', default=None, metavar='N',
                     help='SymPy n-trailer sizes (default 1 2 4, +8 with --sympy-n8)')
-    ap.add_argument('--maggi-n', type=int, nargs='+', default=[1, 2, 3, 4, 8, 16, 32],
-                    metavar='N', help='maggi-gen n-trailer sizes')
+    ap.add_argument('--maggi-n', type=int, nargs='*', default=[1, 2, 3, 4, 8, 16, 32],
+                    metavar='N', help='maggi-gen n-trailer sizes (process, g++, rhs timing)')
+    ap.add_argument('--maggi-stages-n', type=int, nargs='*', default=[64], metavar='N',
+                    help='n-trailer sizes measured as the maggi-gen process only (per-stage times, '
+                         'peak RSS; no g++ or rhs timing; default 64)')
+    ap.add_argument('--maggi-gen-before', default=None, metavar='BIN',
+                    help='a second (earlier) maggi-gen binary whose process is measured right '
+                         'before the main one for every n-trailer system (before/after ratios)')
+    ap.add_argument('--no-sled', action='store_true', help='maggi-gen half without the sleigh')
     ap.add_argument('--maggi-gen', default=None,
                     help='the binary (default build/maggi-gen, else build-bench/maggi-gen)')
     ap.add_argument('--sled-model', default=os.path.join(ROOT, 'models', 'sled.yaml'))
@@ -552,8 +612,10 @@ def main():
 
     failures = [f'SymPy {k}: {v["sympy_error"]}' for k, v in rows.items() if v.get('sympy_error')]
     if not args.no_maggi:
-        harness = build_harness(outdir)
-        for N in args.maggi_n:
+        harness = build_harness(outdir) if (args.maggi_n or not args.no_sled) else None
+        sizes = [(N, False) for N in args.maggi_n]
+        sizes += [(N, True) for N in args.maggi_stages_n if N not in args.maggi_n]
+        for N, stages_only in sizes:
             model = os.path.join(ROOT, 'models', 'ntrailer', f'ntrailer_N{N}.yaml')
             if not os.path.exists(model):
                 subprocess.run([PY, os.path.join(ROOT, 'tools', 'gen_ntrailer.py'), '--n', str(N)],
@@ -561,22 +623,29 @@ def main():
             r = row('ntrailer', N)
             wait_quiet(r, 'maggi')
             r['n'] = N + 3
-            r.update(run_maggi(model, bin_, outdir, harness, sympy_so=r.get('sympy_so')))
+            if args.maggi_gen_before:
+                r.update(maggi_process(model, os.path.abspath(args.maggi_gen_before), outdir,
+                                       tag='_before')[0])
+            r.update(run_maggi(model, bin_, outdir, harness, sympy_so=r.get('sympy_so'),
+                               stages_only=stages_only))
         sled = os.path.abspath(args.sled_model)
-        r = row('sled', None)
-        wait_quiet(r, 'maggi')
-        r['n'] = 3
-        if os.path.exists(sled):
-            spec = load_yaml(sled)
-            so = r.get('sympy_so')
-            if list(spec['parameters']) != ['m', 'I', 's'] or spec.get('inputs') != ['X', 'Y', 'M']:
-                log('sled.yaml parameters/inputs are not (m, I, s)/(X, Y, M): no SymPy C check')
-                so = None
-            r.update(run_maggi(sled, bin_, outdir, harness, sympy_so=so, hand=True))
-        else:
-            r['maggi_error'] = f'{args.sled_model} missing'
+        if not args.no_sled:
+            r = row('sled', None)
+            wait_quiet(r, 'maggi')
+            r['n'] = 3
+            if os.path.exists(sled):
+                spec = load_yaml(sled)
+                so = r.get('sympy_so')
+                if list(spec['parameters']) != ['m', 'I', 's'] or spec.get('inputs') != ['X', 'Y', 'M']:
+                    log('sled.yaml parameters/inputs are not (m, I, s)/(X, Y, M): no SymPy C check')
+                    so = None
+                r.update(run_maggi(sled, bin_, outdir, harness, sympy_so=so, hand=True))
+            else:
+                r['maggi_error'] = f'{args.sled_model} missing'
         failures += [f'maggi-gen {k}: {v["maggi_error"]}' for k, v in rows.items()
                      if v.get('maggi_error')]
+        failures += [f'maggi-gen (before) {k}: {v["maggi_before_error"]}' for k, v in rows.items()
+                     if v.get('maggi_before_error')]
 
     ordered = sorted([r for r in rows.values() if r['system'] == 'ntrailer'], key=lambda r: r['N'])
     ordered += [r for r in rows.values() if r['system'] == 'sled']

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Write the maggi-gen model files of the tractor with N on-axle-hitched trailers.
 
-    /usr/bin/python3 tools/gen_ntrailer.py              # N = 1 2 3 4 8 16 32 -> models/ntrailer/
+    /usr/bin/python3 tools/gen_ntrailer.py              # N = 1 2 3 4 8 16 32 64 -> models/ntrailer/
     /usr/bin/python3 tools/gen_ntrailer.py --n 5 6 --outdir /tmp/m
     /usr/bin/python3 tools/gen_ntrailer.py --check-against /work/shared/anchors/sympy/models
 
@@ -29,7 +29,7 @@ import random
 import re
 import sys
 
-DEFAULT_N = [1, 2, 3, 4, 8, 16, 32]
+DEFAULT_N = [1, 2, 3, 4, 8, 16, 32, 64]
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 

@@ -17,86 +17,103 @@ using detail::Node;
 using detail::node_kind;
 using detail::split_coeff;
 
-using ExCount = std::unordered_map<ex, int, std::hash<ex>, ex_is_equal>;
 using ExMap = std::unordered_map<ex, ex, std::hash<ex>, ex_is_equal>;
 using ExSet = std::unordered_set<ex, std::hash<ex>, ex_is_equal>;
 
-
-
-template <class F>
-void for_children(const ex& e, F&& f) {
-  numeric c;
-  ex rest;
-  if (split_coeff(e, c, rest)) {
-    f(rest);
-    return;
-  }
-  for (size_t i = 0; i < e.nops(); ++i) f(e.op(i));
-}
-
+// Node-level elimination in three walks over the DAG (count uses, emit temporaries post-order,
+// rebuild in terms of them), each distinct node once. Everything known about a node sits in one
+// entry (found by value: one hash lookup per visit instead of one per map), and a product's
+// coefficient split is made once per node, not once per walk (each split builds a new product).
 class Cse {
  public:
   void count(const ex& e) {
     if (is_leaf(e)) return;
-    if (++count_[e] > 1) return;
-    for_children(e, [&](const ex& ch) { count(ch); });
+    Info& in = info(e);
+    if (++in.uses > 1) return;
+    for_children(e, in, [&](const ex& ch) { count(ch); });
   }
   // Post-order: temporaries for shared nodes, emitted before their first use.
   void emit_needed(const ex& e, std::vector<Assignment>& body) {
-    if (is_leaf(e) || visited_.count(e)) return;
-    visited_.insert(e);
-    for_children(e, [&](const ex& ch) { emit_needed(ch, body); });
-    if (count_[e] >= 2 && !worth_inlining(e)) {
+    if (is_leaf(e)) return;
+    Info& in = info(e);
+    if (in.visited) return;
+    in.visited = true;
+    for_children(e, in, [&](const ex& ch) { emit_needed(ch, body); });
+    if (in.uses >= 2 && !worth_inlining(e, in)) {
       ex rhs = rebuild(e, true);
       symbol s(fmt::format("s{}_", counter_++));
       body.push_back({s, rhs});
-      temp_[e] = s;
+      in.temp = s;
+      in.has_temp = true;
     }
   }
   ex rebuild(const ex& e, bool root = false) {
     if (is_leaf(e)) return e;
+    Info& in = info(e);
     if (!root) {
-      if (auto it = temp_.find(e); it != temp_.end()) return it->second;
-      if (auto it = done_.find(e); it != done_.end()) return it->second;
+      if (in.has_temp) return in.temp;
+      if (in.has_rebuilt) return in.rebuilt;
     }
     ex r;
-    numeric c;
-    ex rest;
-    if (split_coeff(e, c, rest)) {
-      r = c * rebuild(rest);
-    } else if (node_kind(e) == Node::add) {
-      exvector v;
-      for (size_t i = 0; i < e.nops(); ++i) v.push_back(rebuild(e.op(i)));
-      r = add(v);
-    } else if (node_kind(e) == Node::mul) {
-      exvector v;
-      for (size_t i = 0; i < e.nops(); ++i) v.push_back(rebuild(e.op(i)));
-      r = mul(v);
-    } else if (node_kind(e) == Node::power) {
-      r = pow(rebuild(e.op(0)), rebuild(e.op(1)));
+    if (split(e, in)) {
+      ex rest = rebuild(in.rest);
+      r = rest.is_equal(in.rest) ? e : in.coeff * rest;
     } else {
-      struct Child : map_function {
-        Cse* self;
-        explicit Child(Cse* s) : self(s) {}
-        ex operator()(const ex& x) override { return self->rebuild(x); }
-      } child(this);
-      r = e.map(child);
+      // unchanged operands: e itself (rebuilding it would give an equal node, slowly)
+      exvector v;
+      v.reserve(e.nops());
+      bool same = true;
+      for (size_t i = 0; i < e.nops(); ++i) {
+        v.push_back(rebuild(e.op(i)));
+        same = same && v.back().is_equal(e.op(i));
+      }
+      if (same) r = e;
+      else if (node_kind(e) == Node::add) r = add(v);
+      else if (node_kind(e) == Node::mul) r = mul(v);
+      else if (node_kind(e) == Node::power) r = pow(v[0], v[1]);
+      else {
+        struct Args : map_function {
+          const exvector& v;
+          size_t i = 0;
+          explicit Args(const exvector& x) : v(x) {}
+          ex operator()(const ex&) override { return v[i++]; }
+        } args(v);
+        r = e.map(args);
+      }
     }
-    if (!root) done_[e] = r;
+    if (!root) {
+      in.rebuilt = r;
+      in.has_rebuilt = true;
+    }
     return r;
   }
 
  private:
-  // x^-1 of a leaf and -x are as cheap as reading a temporary.
-  static bool worth_inlining(const ex& e) {
-    numeric c;
-    ex rest;
-    if (split_coeff(e, c, rest) && is_leaf(rest) && (c == -1)) return true;
-    return false;
+  struct Info {
+    int uses = 0;
+    bool visited = false, has_temp = false, has_rebuilt = false;
+    signed char split = -1;  // -1 not yet known; 1: e = coeff * rest (split_coeff)
+    numeric coeff;
+    ex rest, temp, rebuilt;
+  };
+  // unordered_map keeps references valid while it grows, so an Info& survives the recursion
+  Info& info(const ex& e) { return info_[e]; }
+  static bool split(const ex& e, Info& in) {
+    if (in.split < 0) in.split = split_coeff(e, in.coeff, in.rest) ? 1 : 0;
+    return in.split == 1;
   }
-  ExCount count_;
-  ExSet visited_;
-  ExMap temp_, done_;
+  template <class F>
+  static void for_children(const ex& e, Info& in, F&& f) {
+    if (split(e, in)) {
+      f(in.rest);
+      return;
+    }
+    for (size_t i = 0; i < e.nops(); ++i) f(e.op(i));
+  }
+  // x^-1 of a leaf and -x are as cheap as reading a temporary.
+  static bool worth_inlining(const ex& e, Info& in) { return split(e, in) && is_leaf(in.rest) && in.coeff == -1; }
+
+  std::unordered_map<ex, Info, std::hash<ex>, ex_is_equal> info_;
   int counter_ = 0;
 };
 
