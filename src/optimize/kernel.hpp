@@ -21,8 +21,9 @@ struct Kernel {
 // Common subexpressions over all outputs at once (and over the derivation's named steps, which
 // become temporaries when needed). Linear in the size of the expression DAG: every distinct node
 // is visited once, shared sub-expressions are hashed by value.
-// factor_pairs: also factor pairs of factors/terms shared across products/sums (costs time in
-// proportion to the kernel; worth it for the functions an integrator calls every step).
+// factor_pairs: also factor pairs of factors/terms shared across products/sums, in a bounded
+// number of rounds, each linear in the kernel's DAG (worth it for the functions an integrator
+// calls every step).
 Kernel build_kernel(const std::string& name, const std::vector<GiNaC::ex>& outputs,
                     const std::vector<Assignment>& steps, bool factor_pairs = false);
 
