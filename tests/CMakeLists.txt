@@ -16,6 +16,7 @@ maggi_add_test(test_parse parse/test_invalid_models.cpp parse/test_expressions.c
 maggi_add_test(test_derive derive/test_sled_symbolic.cpp derive/test_assemble.cpp derive/test_hadamard.cpp)
 target_link_libraries(test_derive PRIVATE Eigen3::Eigen)
 maggi_add_test(test_emit emit/test_printers.cpp)
+maggi_add_test(test_optimize optimize/test_cse.cpp)
 
 # Emit headers at build time with the CLI itself, then compile a test against them.
 set(MAGGI_GENERATED_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -13,93 +13,112 @@ using namespace GiNaC;
 namespace {
 
 using detail::is_leaf;
+using detail::Node;
+using detail::node_kind;
 using detail::split_coeff;
 
-using ExCount = std::unordered_map<ex, int, std::hash<ex>, ex_is_equal>;
 using ExMap = std::unordered_map<ex, ex, std::hash<ex>, ex_is_equal>;
 using ExSet = std::unordered_set<ex, std::hash<ex>, ex_is_equal>;
 
-
-
-template <class F>
-void for_children(const ex& e, F&& f) {
-  numeric c;
-  ex rest;
-  if (split_coeff(e, c, rest)) {
-    f(rest);
-    return;
-  }
-  for (size_t i = 0; i < e.nops(); ++i) f(e.op(i));
-}
-
+// Node-level elimination in three walks over the DAG (count uses, emit temporaries post-order,
+// rebuild in terms of them), each distinct node once. Everything known about a node sits in one
+// entry (found by value: one hash lookup per visit instead of one per map), and a product's
+// coefficient split is made once per node, not once per walk (each split builds a new product).
 class Cse {
  public:
   void count(const ex& e) {
     if (is_leaf(e)) return;
-    if (++count_[e] > 1) return;
-    for_children(e, [&](const ex& ch) { count(ch); });
+    Info& in = info(e);
+    if (++in.uses > 1) return;
+    for_children(e, in, [&](const ex& ch) { count(ch); });
   }
   // Post-order: temporaries for shared nodes, emitted before their first use.
   void emit_needed(const ex& e, std::vector<Assignment>& body) {
-    if (is_leaf(e) || visited_.count(e)) return;
-    visited_.insert(e);
-    for_children(e, [&](const ex& ch) { emit_needed(ch, body); });
-    if (count_[e] >= 2 && !worth_inlining(e)) {
+    if (is_leaf(e)) return;
+    Info& in = info(e);
+    if (in.visited) return;
+    in.visited = true;
+    for_children(e, in, [&](const ex& ch) { emit_needed(ch, body); });
+    if (in.uses >= 2 && !worth_inlining(e, in)) {
       ex rhs = rebuild(e, true);
       symbol s(fmt::format("s{}_", counter_++));
       body.push_back({s, rhs});
-      temp_[e] = s;
+      in.temp = s;
+      in.has_temp = true;
     }
   }
   ex rebuild(const ex& e, bool root = false) {
     if (is_leaf(e)) return e;
+    Info& in = info(e);
     if (!root) {
-      if (auto it = temp_.find(e); it != temp_.end()) return it->second;
-      if (auto it = done_.find(e); it != done_.end()) return it->second;
+      if (in.has_temp) return in.temp;
+      if (in.has_rebuilt) return in.rebuilt;
     }
     ex r;
-    numeric c;
-    ex rest;
-    if (split_coeff(e, c, rest)) {
-      r = c * rebuild(rest);
-    } else if (is_a<add>(e)) {
-      exvector v;
-      for (size_t i = 0; i < e.nops(); ++i) v.push_back(rebuild(e.op(i)));
-      r = add(v);
-    } else if (is_a<mul>(e)) {
-      exvector v;
-      for (size_t i = 0; i < e.nops(); ++i) v.push_back(rebuild(e.op(i)));
-      r = mul(v);
-    } else if (is_a<power>(e)) {
-      r = pow(rebuild(e.op(0)), rebuild(e.op(1)));
+    if (split(e, in)) {
+      ex rest = rebuild(in.rest);
+      r = rest.is_equal(in.rest) ? e : in.coeff * rest;
     } else {
-      struct Child : map_function {
-        Cse* self;
-        explicit Child(Cse* s) : self(s) {}
-        ex operator()(const ex& x) override { return self->rebuild(x); }
-      } child(this);
-      r = e.map(child);
+      // unchanged operands: e itself (rebuilding it would give an equal node, slowly)
+      exvector v;
+      v.reserve(e.nops());
+      bool same = true;
+      for (size_t i = 0; i < e.nops(); ++i) {
+        v.push_back(rebuild(e.op(i)));
+        same = same && v.back().is_equal(e.op(i));
+      }
+      if (same) r = e;
+      else if (node_kind(e) == Node::add) r = add(v);
+      else if (node_kind(e) == Node::mul) r = mul(v);
+      else if (node_kind(e) == Node::power) r = pow(v[0], v[1]);
+      else {
+        struct Args : map_function {
+          const exvector& v;
+          size_t i = 0;
+          explicit Args(const exvector& x) : v(x) {}
+          ex operator()(const ex&) override { return v[i++]; }
+        } args(v);
+        r = e.map(args);
+      }
     }
-    if (!root) done_[e] = r;
+    if (!root) {
+      in.rebuilt = r;
+      in.has_rebuilt = true;
+    }
     return r;
   }
 
  private:
-  // x^-1 of a leaf and -x are as cheap as reading a temporary.
-  static bool worth_inlining(const ex& e) {
-    numeric c;
-    ex rest;
-    if (split_coeff(e, c, rest) && is_leaf(rest) && (c == -1)) return true;
-    return false;
+  struct Info {
+    int uses = 0;
+    bool visited = false, has_temp = false, has_rebuilt = false;
+    signed char split = -1;  // -1 not yet known; 1: e = coeff * rest (split_coeff)
+    numeric coeff;
+    ex rest, temp, rebuilt;
+  };
+  // unordered_map keeps references valid while it grows, so an Info& survives the recursion
+  Info& info(const ex& e) { return info_[e]; }
+  static bool split(const ex& e, Info& in) {
+    if (in.split < 0) in.split = split_coeff(e, in.coeff, in.rest) ? 1 : 0;
+    return in.split == 1;
   }
-  ExCount count_;
-  ExSet visited_;
-  ExMap temp_, done_;
+  template <class F>
+  static void for_children(const ex& e, Info& in, F&& f) {
+    if (split(e, in)) {
+      f(in.rest);
+      return;
+    }
+    for (size_t i = 0; i < e.nops(); ++i) f(e.op(i));
+  }
+  // x^-1 of a leaf and -x are as cheap as reading a temporary.
+  static bool worth_inlining(const ex& e, Info& in) { return split(e, in) && is_leaf(in.rest) && in.coeff == -1; }
+
+  std::unordered_map<ex, Info, std::hash<ex>, ex_is_equal> info_;
   int counter_ = 0;
 };
 
 void collect_symbols(const ex& e, ExSet& seen, std::unordered_set<std::string>& names, ExSet& syms) {
-  if (is_a<symbol>(e)) {
+  if (node_kind(e) == Node::symbol) {
     syms.insert(e);
     return;
   }
@@ -142,15 +161,15 @@ class PairFactoring {
   static std::vector<ex> parts(const ex& e, bool products) {
     std::vector<ex> v;
     for (size_t i = 0; i < e.nops(); ++i)
-      if (!(products && is_a<numeric>(e.op(i)))) v.push_back(e.op(i));
-    if (!products && is_a<numeric>(v.back())) v.pop_back();  // the constant of a sum
+      if (!(products && node_kind(e.op(i)) == Node::numeric)) v.push_back(e.op(i));
+    if (!products && node_kind(v.back()) == Node::numeric) v.pop_back();  // the constant of a sum
     return v;
   }
 
   void collect(const ex& e, bool products, ExSet& seen, std::unordered_map<Pair, int, PairHash, PairEq>& count) {
     if (is_leaf(e) || !seen.insert(e).second) return;
     for (size_t i = 0; i < e.nops(); ++i) collect(e.op(i), products, seen, count);
-    if (products ? !is_a<mul>(e) : !is_a<add>(e)) return;
+    if (products ? node_kind(e) != Node::mul : node_kind(e) != Node::add) return;
     auto v = parts(e, products);
     if (v.size() > 12) return;  // pairs of long nodes cost more to count than they save
     std::sort(v.begin(), v.end(), ex_is_less());
@@ -162,37 +181,68 @@ class PairFactoring {
     if (is_leaf(e)) return e;
     if (auto it = memo.find(e); it != memo.end()) return it->second;
     exvector ops;
-    for (size_t i = 0; i < e.nops(); ++i) ops.push_back(replace(e.op(i), products, memo));
+    ops.reserve(e.nops());
+    bool same = true;  // no operand rewritten: e itself (rebuilding it would give an equal node, slowly)
+    for (size_t i = 0; i < e.nops(); ++i) {
+      ops.push_back(replace(e.op(i), products, memo));
+      same = same && ops.back().is_equal(e.op(i));  // by value: a sum's terms are rebuilt by op()
+    }
     ex r;
-    if (is_a<add>(e)) r = add(ops);
-    else if (is_a<mul>(e)) r = mul(ops);
-    else if (is_a<GiNaC::power>(e)) r = pow(ops[0], ops[1]);
+    if (same) r = e;
+    else if (node_kind(e) == Node::add) r = add(ops);
+    else if (node_kind(e) == Node::mul) r = mul(ops);
+    else if (node_kind(e) == Node::power) r = pow(ops[0], ops[1]);
     else {
-      struct Same : map_function {
-        ex operator()(const ex& x) override { return x; }
-      } same;
-      r = e.nops() == 1 ? e.subs(e.op(0) == ops[0]) : e.map(same);
+      // a function of its rewritten arguments, in order
+      struct Args : map_function {
+        const exvector& v;
+        size_t i = 0;
+        explicit Args(const exvector& x) : v(x) {}
+        ex operator()(const ex&) override { return v[i++]; }
+      } args(ops);
+      r = e.map(args);
     }
-    if (products ? is_a<mul>(r) : is_a<add>(r)) {
-      for (const auto& [pair, sym] : chosen_) {
-        ExSet have;
-        for (size_t i = 0; i < r.nops(); ++i) have.insert(r.op(i));
-        if (!have.count(pair.first) || !have.count(pair.second)) continue;
-        exvector rest;
-        bool used_a = false, used_b = false;
-        for (size_t i = 0; i < r.nops(); ++i) {
-          const ex& x = r.op(i);
-          if (!used_a && x.is_equal(pair.first)) used_a = true;
-          else if (!used_b && x.is_equal(pair.second)) used_b = true;
-          else rest.push_back(x);
-        }
-        rest.push_back(sym);
-        r = products ? ex(mul(rest)) : ex(add(rest));
-        if (products ? !is_a<mul>(r) : !is_a<add>(r)) break;
-      }
-    }
+    if (products ? node_kind(r) == Node::mul : node_kind(r) == Node::add) r = apply_chosen(r, products);
     memo.emplace(e, r);
     return r;
+  }
+
+  // The chosen pairs are disjoint, so each operand belongs to at most one: a pair applies to a
+  // node when both its operands are among the node's (looked up by operand, not by scanning the
+  // chosen pairs, which would make the pass quadratic in the kernel).
+  ex apply_chosen(const ex& r, bool products) {
+    std::vector<std::pair<size_t, size_t>> hit;  // (chosen pair, operand index of r)
+    for (size_t i = 0; i < r.nops(); ++i)
+      if (auto it = member_.find(r.op(i)); it != member_.end()) hit.push_back({it->second, i});
+    if (hit.size() < 2) return r;
+    std::sort(hit.begin(), hit.end());
+    std::vector<bool> drop(r.nops(), false);
+    exvector rest;
+    for (size_t h = 0; h + 1 < hit.size(); ++h) {
+      if (hit[h].first != hit[h + 1].first) continue;
+      drop[hit[h].second] = drop[hit[h + 1].second] = true;
+      rest.push_back(chosen_[hit[h].first].second);
+      ++h;
+    }
+    if (rest.empty()) return r;
+    for (size_t i = 0; i < r.nops(); ++i)
+      if (!drop[i]) rest.push_back(r.op(i));
+    return products ? ex(mul(rest)) : ex(add(rest));
+  }
+
+  // 1 + the index in the body of the last temporary e reads (0: none), memoized over the DAG.
+  size_t last_use(const ex& e, const std::unordered_map<ex, size_t, std::hash<ex>, ex_is_equal>& position,
+                  std::unordered_map<ex, size_t, std::hash<ex>, ex_is_equal>& memo) {
+    if (node_kind(e) == Node::symbol) {
+      auto it = position.find(e);
+      return it == position.end() ? 0 : it->second;
+    }
+    if (is_leaf(e)) return 0;
+    if (auto it = memo.find(e); it != memo.end()) return it->second;
+    size_t at = 0;
+    for (size_t i = 0; i < e.nops(); ++i) at = std::max(at, last_use(e.op(i), position, memo));
+    memo.emplace(e, at);
+    return at;
   }
 
   bool one_round(bool products) {
@@ -212,7 +262,9 @@ class PairFactoring {
     // Disjoint pairs only in one round, so each node is rewritten consistently.
     ExSet taken;
     chosen_.clear();
-    std::unordered_map<ex, size_t, std::hash<ex>, ex_is_equal> position;  // where each temporary is defined
+    member_.clear();
+    // where each temporary is defined (1 + its index in the body), and last_use's memo
+    std::unordered_map<ex, size_t, std::hash<ex>, ex_is_equal> position, last;
     for (size_t i = 0; i < k_.body.size(); ++i) position[k_.body[i].lhs] = i + 1;
     std::vector<std::pair<size_t, Assignment>> inserts;
     for (const auto& [c, p] : best) {
@@ -220,53 +272,59 @@ class PairFactoring {
       taken.insert(p.first);
       taken.insert(p.second);
       symbol t(fmt::format("p{}_", counter_++));
+      member_.emplace(p.first, chosen_.size());
+      member_.emplace(p.second, chosen_.size());
       chosen_.push_back({p, t});
-      size_t at = 0;
-      ExSet syms, seen2;
-      for (const ex& side : {p.first, p.second}) gather(side, seen2, syms);
-      for (const auto& sy : syms)
-        if (auto it = position.find(sy); it != position.end()) at = std::max(at, it->second);
+      size_t at = std::max(last_use(p.first, position, last), last_use(p.second, position, last));
       inserts.push_back({at, {t, products ? p.first * p.second : p.first + p.second}});
     }
     ExMap memo;
+    // The operation count decides; only the rewritten expressions are counted again.
     std::vector<Assignment> body;
+    std::vector<int> body_ops;
     std::stable_sort(inserts.begin(), inserts.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
     size_t next = 0;
     for (size_t i = 0; i <= k_.body.size(); ++i) {
-      while (next < inserts.size() && inserts[next].first == i) body.push_back(inserts[next++].second);
-      if (i < k_.body.size()) body.push_back({k_.body[i].lhs, replace(k_.body[i].rhs, products, memo)});
+      for (; next < inserts.size() && inserts[next].first == i; ++next) {
+        body_ops.push_back(count_ops(inserts[next].second.rhs));
+        body.push_back(std::move(inserts[next].second));
+      }
+      if (i == k_.body.size()) break;
+      ex r = replace(k_.body[i].rhs, products, memo);
+      body_ops.push_back(r.is_equal(k_.body[i].rhs) ? body_ops_[i] : count_ops(r));
+      body.push_back({k_.body[i].lhs, r});
     }
-    for (auto& o : k_.outputs) o = replace(o, products, memo);
-    int before = k_.ops, after = 0;
-    for (const auto& a : body) after += count_ops(a.rhs);
-    for (const auto& o : k_.outputs) after += count_ops(o);
-    if (after >= before) {
-      // no saving: undo (the outputs were rewritten in place)
-      k_.outputs = saved_outputs_;
-      return false;
+    std::vector<ex> outputs;
+    std::vector<int> out_ops;
+    for (size_t i = 0; i < k_.outputs.size(); ++i) {
+      outputs.push_back(replace(k_.outputs[i], products, memo));
+      out_ops.push_back(outputs.back().is_equal(k_.outputs[i]) ? out_ops_[i] : count_ops(outputs.back()));
     }
+    int after = 0;
+    for (int c : body_ops) after += c;
+    for (int c : out_ops) after += c;
+    if (after >= k_.ops) return false;  // no saving: the kernel stays as it was
     k_.body = std::move(body);
+    k_.outputs = std::move(outputs);
+    body_ops_ = std::move(body_ops);
+    out_ops_ = std::move(out_ops);
     k_.ops = after;
-    saved_outputs_ = k_.outputs;
     return true;
   }
 
-  static void gather(const ex& e, ExSet& seen, ExSet& out) {
-    if (is_a<symbol>(e)) {
-      out.insert(e);
-      return;
-    }
-    if (is_leaf(e) || !seen.insert(e).second) return;
-    for (size_t i = 0; i < e.nops(); ++i) gather(e.op(i), seen, out);
-  }
-
  public:
-  void start() { saved_outputs_ = k_.outputs; }
+  void start() {
+    body_ops_.clear();
+    out_ops_.clear();
+    for (const auto& a : k_.body) body_ops_.push_back(count_ops(a.rhs));
+    for (const auto& o : k_.outputs) out_ops_.push_back(count_ops(o));
+  }
 
  private:
   Kernel& k_;
   std::vector<std::pair<Pair, symbol>> chosen_;
-  std::vector<ex> saved_outputs_;
+  std::unordered_map<ex, size_t, std::hash<ex>, ex_is_equal> member_;  // operand -> its chosen pair
+  std::vector<int> body_ops_, out_ops_;  // count_ops of each assignment and output
   int counter_ = 0;
 };
 
