@@ -65,10 +65,18 @@ add_library(maggi_emitted_models STATIC generated/emitted_models.cpp ${headers})
 target_include_directories(maggi_emitted_models PRIVATE ${MAGGI_GENERATED_DIR})
 target_link_libraries(maggi_emitted_models PRIVATE Eigen3::Eigen)
 target_compile_options(maggi_emitted_models PRIVATE ${MAGGI_STRICT_FLAGS} -O1)
+# The kernels on automatic-differentiation scalars (Eigen's AutoDiffScalar, a dual number of the
+# test's own): compiling them under the strict flags is part of the check.
+add_library(maggi_autodiff_models STATIC generated/autodiff_models.cpp ${headers})
+target_include_directories(maggi_autodiff_models PRIVATE ${MAGGI_GENERATED_DIR})
+target_link_libraries(maggi_autodiff_models PRIVATE Eigen3::Eigen)
+# -O0: Eigen's expression templates on every kernel are slow to optimize, and speed does not matter here
+target_compile_options(maggi_autodiff_models PRIVATE ${MAGGI_STRICT_FLAGS} -O0)
 maggi_add_test(test_generated generated/test_generated.cpp generated/test_models.cpp generated/test_null_space.cpp generated/test_scaling.cpp
+  generated/test_autodiff.cpp
   support/routh_voss.cpp
   support/allocation_counter.cpp)
-target_link_libraries(test_generated PRIVATE maggi_emitted_models)
+target_link_libraries(test_generated PRIVATE maggi_emitted_models maggi_autodiff_models)
 
 # CLI-level checks: nothing half-written on error; the LaTeX document compiles.
 add_test(NAME cli_errors_leave_no_output

@@ -5,6 +5,7 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cctype>
 #include <chrono>
 #include <cstdio>
@@ -202,7 +203,10 @@ int run_pipeline(const Options& opt, std::ostream& out, Diagnostics& diags) {
     return kOk;
   }
   auto t2 = Clock::now();
-  KernelSet ks = optimize(*sys, spec->specialization.outputs);
+  const JacobianChoice jc = opt.jacobian == "symbolic" ? JacobianChoice::symbolic
+                            : opt.jacobian == "ad"     ? JacobianChoice::forward_ad
+                                                       : JacobianChoice::automatic;
+  KernelSet ks = optimize(*sys, spec->specialization.outputs, jc);
   double t_opt = seconds_since(t2);
   if (opt.stop_after == Stage::optimize) {
     summary();
@@ -237,6 +241,12 @@ int run_pipeline(const Options& opt, std::ostream& out, Diagnostics& diags) {
     if (!opt.quiet) {
       out << (ks.outputs.reactions ? fmt::format("  operations after CSE: rhs {}, reactions {}\n", ks.rhs.ops, ks.reactions.ops)
                                    : fmt::format("  operations after CSE: rhs {} (no reactions emitted)\n", ks.rhs.ops));
+      out << (ks.jacobian_symbolic ? fmt::format("  jacobian: symbolic, {} operations\n", ks.jacobian.ops)
+              : ks.jacobian.ops > 0
+                  ? fmt::format("  jacobian: forward-mode AD of rhs (the symbolic one has {} operations, {:.1f}x rhs{})\n",
+                                ks.jacobian.ops, double(ks.jacobian.ops) / std::max(ks.rhs.ops, 1),
+                                opt.jacobian == "ad" ? ", --jacobian ad" : ", over the 4x of --jacobian auto")
+                  : std::string("  jacobian: forward-mode AD of rhs (the model is too large for a symbolic one)\n"));
       out << fmt::format("  time: parse {:.3f} s, derive {:.3f} s, optimize {:.3f} s, emit {:.3f} s\n", t_parse,
                          t_derive, t_opt, t_emit);
       out << (opt.output.empty() ? std::string("  no header written (give -o FILE.hpp)\n")
@@ -247,11 +257,11 @@ int run_pipeline(const Options& opt, std::ostream& out, Diagnostics& diags) {
     std::string json = fmt::format(
         "{{\"model\": \"{}\", \"n\": {}, \"m\": {}, \"parse_s\": {:.6f}, \"derive_s\": {:.6f}, \"optimize_s\": {:.6f}, "
         "\"emit_s\": {:.6f}, \"total_s\": {:.6f}, \"ops_after_cse\": {}, \"ops_reactions\": {}, \"ops_all_kernels\": {}, "
-        "\"peak_rss_bytes\": {}, \"strategy\": \"{}\", \"scene\": \"{}\"}}\n",
+        "\"peak_rss_bytes\": {}, \"strategy\": \"{}\", \"scene\": \"{}\", \"jacobian_kind\": \"{}\"}}\n",
         sys->name, sys->n, sys->m, t_parse, t_derive, t_opt, t_emit, total, ks.rhs.ops, ks.reactions.ops,
         ks.rhs.ops + ks.reactions.ops + ks.kinematics.ops + ks.kinetic_energy.ops + ks.constraint_residuals.ops +
-            ks.jacobian.ops,
-        peak_rss_bytes(), sys->strategy, opt.scene);
+            (ks.jacobian_symbolic ? ks.jacobian.ops : 0),
+        peak_rss_bytes(), sys->strategy, opt.scene, ks.jacobian_symbolic ? "symbolic" : "forward-mode AD");
     std::string err;
     if (!write_atomically(opt.stats, json, err)) {
       diags.error({opt.stats, 0, 0}, err);

@@ -54,14 +54,14 @@ std::string CppPrinter::power(const ex& base, const numeric& expo, int prec) con
       for (int i = 1; i < n; ++i) s += "*" + b;
       return paren(s, prec > kProduct);
     }
-    return fmt::format("std::pow({}, {})", print(base, kSum), n);
+    return fmt::format("pow({}, {})", print(base, kSum), n);
   }
-  if (expo == numeric(1, 2)) return fmt::format("std::sqrt({})", print(base, kSum));
+  if (expo == numeric(1, 2)) return fmt::format("sqrt({})", print(base, kSum));
   if (expo.is_negative()) {
     std::string den = power(base, -expo, kAtom);
     return paren("Scalar(1)/" + den, prec > kSum);
   }
-  return fmt::format("std::pow({}, {})", print(base, kSum), number(expo, kSum));
+  return fmt::format("pow({}, {})", print(base, kSum), number(expo, kSum));
 }
 
 std::string CppPrinter::product(const ex& e, int prec) const {
@@ -114,7 +114,7 @@ std::string CppPrinter::print(const ex& e, int prec) const {
   }
   if (is_a<function>(e)) {
     static const std::map<std::string, std::string> fns = {
-        {"sin", "std::sin"}, {"cos", "std::cos"}, {"tan", "std::tan"}, {"exp", "std::exp"}, {"log", "std::log"}};
+        {"sin", "sin"}, {"cos", "cos"}, {"tan", "tan"}, {"exp", "exp"}, {"log", "log"}};
     std::string name = ex_to<function>(e).get_name();
     auto it = fns.find(name);
     if (it == fns.end() || e.nops() != 1) throw std::invalid_argument("cannot print function " + name);

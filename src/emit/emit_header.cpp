@@ -1,5 +1,6 @@
 #include <fmt/format.h>
 
+#include <regex>
 #include <sstream>
 #include <unordered_set>
 
@@ -12,6 +13,9 @@ namespace maggi {
 using namespace GiNaC;
 
 namespace {
+
+// Tangent directions per dual-number evaluation of rhs in the AD Jacobians (bench/jacobian_bench).
+constexpr int kJacobianChunk = 8;
 
 using SymSet = std::unordered_set<ex, std::hash<ex>, ex_is_equal>;
 
@@ -37,12 +41,29 @@ std::string quoted_array(const std::string& name, const std::string& size, const
   return fmt::format("inline constexpr std::array<const char*, {}> {}{{{{{}}}}};\n", size, name, join(q, ", "));
 }
 
+// `using std::cos;` etc. for the math functions the code calls: they are printed unqualified so
+// that an automatic-differentiation Scalar's own are found by argument-dependent lookup.
+std::string math_usings(const std::string& code) {
+  static const char* names[] = {"cos", "exp", "log", "pow", "sin", "sqrt", "tan"};
+  std::string s;
+  for (const char* f : names) {
+    static const std::regex word_start("[A-Za-z0-9_.:]");
+    const std::string call = std::string(f) + "(";
+    for (size_t at = code.find(call); at != std::string::npos; at = code.find(call, at + 1))
+      if (at == 0 || !std::regex_match(code.substr(at - 1, 1), word_start)) {
+        s += fmt::format("  using std::{};\n", f);
+        break;
+      }
+  }
+  return s;
+}
+
 class HeaderWriter {
  public:
   HeaderWriter(const ModelSpec& spec, const MaggiSystem& sys, size_t split_at)
       : spec_(spec), sys_(sys), cpp_(namer()), split_at_(split_at) {}
 
-  std::string declarations() const {
+  std::string declarations(const KernelSet& ks) const {
     std::string s;
     s += "// Parameters with the model's defaults; one member per parameter, in model order.\n";
     s += "template <class Scalar>\nstruct BasicParameters {\n";
@@ -62,8 +83,10 @@ class HeaderWriter {
     s += fmt::format("// maggi: x = [q, speeds of the completion]; hadamard: the same with the independent q'; "
                      "null_space: x = [q, q']\n"
                      "inline constexpr const char* formulation_kind = \"{}\";\n", formulation_kind());
-    s += fmt::format("inline constexpr const char* jacobian_kind = \"{}\";\n",
-                     sys_.jacobian_symbolic && sys_.k > 0 ? "symbolic" : "central-differences");
+    s += "// How jacobian and input_jacobian are formed: \"symbolic\" (straight-line derivatives) or\n"
+         "// \"forward-mode AD\" (rhs evaluated on detail_::Dual numbers).\n";
+    s += fmt::format("inline constexpr const char* jacobian_kind = \"{}\";\n", jacobian_kind(ks));
+    s += "inline constexpr const char* input_jacobian_kind = \"forward-mode AD\";\n";
     s += quoted_array("state_names", "n_state", state_names());
     std::vector<std::string> pn, in, rn;
     for (const auto& p : spec_.parameters) pn.push_back(p.name);
@@ -90,6 +113,9 @@ class HeaderWriter {
     s += "\n// Build the structs from arrays in parameter_names / input_names order (for runtimes and sweeps).\n";
     s += from_array("BasicParameters", "parameters_from_array", pn);
     s += from_array("BasicInputs", "inputs_from_array", in);
+    s += "\n// The structs in another scalar type (an automatic-differentiation type: constants, no derivative).\n";
+    s += cast("BasicParameters", "cast_parameters", pn);
+    s += cast("BasicInputs", "cast_inputs", in);
     return s;
   }
 
@@ -116,8 +142,9 @@ class HeaderWriter {
         for (size_t i = start; i < end; ++i) rhs.push_back(k.body[i].rhs);
         s += fmt::format("namespace detail_ {{\ntemplate <class Scalar>\nvoid {}_part{}({}, Scalar* v_) {{\n", name, part,
                          params);
-        s += unpack(rhs);
-        for (size_t i = start; i < end; ++i) s += fmt::format("  v_[{}] = {};\n", i, cpp_.print(k.body[i].rhs));
+        std::string body = unpack(rhs);
+        for (size_t i = start; i < end; ++i) body += fmt::format("  v_[{}] = {};\n", i, cpp_.print(k.body[i].rhs));
+        s += math_usings(body) + body;
         s += "}\n}  // namespace detail_\n\n";
         calls += fmt::format("  detail_::{}_part{}(t, x_, p_, u_, v_);\n", name, part);
       }
@@ -125,18 +152,20 @@ class HeaderWriter {
     s += doc;
     s += fmt::format("template <class Scalar>\n{} {}({}{}) {{\n", ret, name, params, out_param.empty() ? "" : ", " + out_param);
     s += fmt::format("  // {} temporaries, {} operations\n", k.body.size(), k.ops);
+    std::string body;
     if (split) {
-      s += unpack(k.outputs);
-      s += fmt::format("  // the temporaries, computed in {} parts\n  Scalar v_[{}];\n", (k.body.size() + split_at_ - 1) / split_at_, k.body.size());
-      s += calls;
+      body += unpack(k.outputs);
+      body += fmt::format("  // the temporaries, computed in {} parts\n  Scalar v_[{}];\n", (k.body.size() + split_at_ - 1) / split_at_, k.body.size());
+      body += calls;
     } else {
       std::vector<ex> all;
       for (const auto& a : k.body) all.push_back(a.rhs);
       for (const auto& o : k.outputs) all.push_back(o);
-      s += unpack(all);
-      for (const auto& a : k.body) s += fmt::format("  const Scalar {} = {};\n", a.lhs.get_name(), cpp_.print(a.rhs));
+      body += unpack(all);
+      for (const auto& a : k.body) body += fmt::format("  const Scalar {} = {};\n", a.lhs.get_name(), cpp_.print(a.rhs));
     }
-    s += tail;
+    body += tail;
+    s += math_usings(body) + body;
     s += "}\n\n";
     return s;
   }
@@ -319,26 +348,54 @@ class HeaderWriter {
     return s;
   }
 
+  std::string jacobian_kind(const KernelSet& ks) const { return ks.jacobian_symbolic ? "symbolic" : "forward-mode AD"; }
+
+  // C tangent directions per evaluation of rhs on dual numbers: all of them up to 8 (one pass), else
+  // chunks of 8 (bench/jacobian: wider chunks do not pay on the n-trailers).
+  static int chunk(int directions) { return std::max(1, std::min(directions, kJacobianChunk)); }
+
+  // d(xdot)/du by forward-mode AD of rhs in the inputs (they enter f linearly in most models, but
+  // Mbar^{-1} and the null-space solve mix them, so no cheaper closed form is assumed).
+  std::string input_jacobian() const {
+    const int ns = sys_.n + sys_.k, r = static_cast<int>(spec_.inputs.size());
+    std::string body;
+    if (r > 0) {
+      std::vector<std::string> ua;
+      for (const auto& u : spec_.inputs) ua.push_back("u_." + u.name);
+      body = fmt::format(
+          "  using D_ = detail_::Dual<Scalar, {0}>;\n"
+          "  const BasicParameters<D_> pd_ = cast_parameters<D_>(p_);\n"
+          "  D_ xd_[{1}];\n"
+          "  for (int i = 0; i < {1}; ++i) xd_[i] = D_(x_[i]);\n"
+          "  const Scalar ua_[{2}] = {{{3}}};\n"
+          "  detail_::forward_jacobian<{0}, {2}, {1}>(\n"
+          "      ua_, [&](const D_* ud_, D_* fd_) {{ rhs<D_>(D_(t), xd_, pd_, inputs_from_array<D_>(ud_), fd_); }}, B_);\n",
+          chunk(ns), ns, r, join(ua, ", "));  // the jacobian's Dual type: one instantiation of rhs on it
+    }
+    return function(Kernel{}, "input_jacobian",
+                    "// d(xdot)/du, row-major (n_state x n_inputs), by forward-mode automatic differentiation of rhs\n"
+                    "// in the inputs (input_jacobian_kind).\n",
+                    "[[maybe_unused]] Scalar* B_", body);
+  }
+
   std::string jacobian(const KernelSet& ks) const {
     const int n = sys_.n, k = sys_.k, ns = n + k;
-    if (!sys_.jacobian_symbolic || k == 0) {
+    if (!ks.jacobian_symbolic) {
       begin(Kernel{});
-      // Central differences of rhs, h_j = cbrt(eps) max(1, |x_j|): error O(h^2) ~ eps^(2/3).
       std::string tail = fmt::format(
-          "  std::array<Scalar, {0}> xp_, fp_, fm_;\n"
-          "  for (int i = 0; i < {0}; ++i) xp_[i] = x_[i];\n"
-          "  const Scalar h0_ = std::cbrt(std::numeric_limits<Scalar>::epsilon());\n"
-          "  for (int j = 0; j < {0}; ++j) {{\n"
-          "    const Scalar h_ = h0_ * std::max(Scalar(1), std::abs(x_[j]));\n"
-          "    xp_[j] = x_[j] + h_;\n    rhs(t, xp_.data(), p_, u_, fp_.data());\n"
-          "    xp_[j] = x_[j] - h_;\n    rhs(t, xp_.data(), p_, u_, fm_.data());\n"
-          "    xp_[j] = x_[j];\n"
-          "    for (int i = 0; i < {0}; ++i) J_[i * {0} + j] = (fp_[i] - fm_[i]) / (2 * h_);\n  }}\n",
-          ns);
+          "  using D_ = detail_::Dual<Scalar, {0}>;\n"
+          "  const BasicParameters<D_> pd_ = cast_parameters<D_>(p_);\n"
+          "  const BasicInputs<D_> ud_ = cast_inputs<D_>(u_);\n"
+          "  detail_::forward_jacobian<{0}, {1}, {1}>(\n"
+          "      x_, [&](const D_* xd_, D_* fd_) {{ rhs<D_>(D_(t), xd_, pd_, ud_, fd_); }}, J_);\n",
+          chunk(ns), ns);
       return function(Kernel{}, "jacobian",
-                      "// d(xdot)/dx, row-major (n_state x n_state), by central differences: the model is too large\n"
-                      "// for the symbolic Jacobian to pay (jacobian_kind says which).\n",
-                      "Scalar* J_", tail);
+                      fmt::format("// d(xdot)/dx, row-major (n_state x n_state), by forward-mode automatic differentiation of rhs\n"
+                                  "// ({} directions per evaluation on dual numbers; jacobian_kind says which): exact to\n"
+                                  "// rounding, and no code besides rhs itself.\n",
+                                  chunk(ns)),
+                      "Scalar* J_", tail) +
+             input_jacobian();
     }
     const Kernel& kr = ks.jacobian;
     begin(kr);
@@ -365,7 +422,8 @@ class HeaderWriter {
       for (int a = 0; a < k; ++a) tail += fmt::format("  J_[{}] = col_[{}];\n", (n + a) * ns + j, a);
     }
     return function(kr, "jacobian", "// d(xdot)/dx, row-major (n_state x n_state), symbolic (jacobian_kind says which).\n",
-                    "Scalar* J_", tail);
+                    "Scalar* J_", tail) +
+           input_jacobian();
   }
 
   std::vector<std::string> state_names() const {
@@ -400,6 +458,14 @@ class HeaderWriter {
     bool plain = !p.default_text.empty() && p.default_text.find_first_not_of(digits) == std::string::npos;
     std::string s = plain ? p.default_text : fmt::format("{:.17g}", p.default_value);
     if (s.find_first_of(".eE") == std::string::npos) s += ".0";
+    return s;
+  }
+
+  std::string cast(const std::string& type, const std::string& fn, const std::vector<std::string>& names) const {
+    std::string s = fmt::format(
+        "template <class To, class From>\n{0}<To> {1}([[maybe_unused]] const {0}<From>& from) {{\n  {0}<To> r;\n", type, fn);
+    for (const auto& n : names) s += fmt::format("  r.{0} = To(from.{0});\n", n);
+    s += "  return r;\n}\n";
     return s;
   }
 
@@ -514,10 +580,13 @@ std::string emit_header(const ModelSpec& spec, const MaggiSystem& sys, const Ker
                           ks.rhs.ops, ops_or(ks.outputs.reactions, ks.reactions), ks.kinematics.ops,
                           ops_or(ks.outputs.energy, ks.kinetic_energy),
                           ops_or(ks.outputs.residuals, ks.constraint_residuals),
-                          sys.jacobian_symbolic ? std::to_string(ks.jacobian.ops) : std::string("(central differences)"))},
+                          ks.jacobian_symbolic ? std::to_string(ks.jacobian.ops)
+                                               : fmt::format("(forward-mode AD of rhs; symbolic would be {})",
+                                                             ks.jacobian.ops > 0 ? std::to_string(ks.jacobian.ops) + " ops"
+                                                                                 : std::string("too large to form")))},
       {"SPECIALIZATION", specialization_lines(spec)},
       {"NAMESPACE", spec.name},
-      {"DECLARATIONS", w.declarations()},
+      {"DECLARATIONS", w.declarations(ks)},
       {"FUNCTIONS", w.functions(ks)},
   };
   return templates::render("model.hpp.in", v);

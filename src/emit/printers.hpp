@@ -14,7 +14,9 @@ namespace maggi {
 using SymbolNamer = std::function<std::string(const GiNaC::symbol&)>;
 
 // C++ for a function template over `Scalar` (double, long double, float): numbers are exact
-// (`Scalar(1)/Scalar(3)`), integer powers of names are multiplied out, functions are std::.
+// (`Scalar(1)/Scalar(3)`), integer powers of names are multiplied out, functions are unqualified
+// (`cos(x)`, `pow(x, 5)`) so that they are found by argument-dependent lookup for an automatic-
+// differentiation Scalar; the emitter puts `using std::cos;` etc. in each function for the built-in types.
 class CppPrinter {
  public:
   explicit CppPrinter(SymbolNamer namer) : namer_(std::move(namer)) {}

@@ -22,7 +22,7 @@ void append_null_space(const MaggiSystem& s, std::vector<ex>& out) {
 }
 }  // namespace
 
-KernelSet optimize(const MaggiSystem& s, const OutputSelection& outputs) {
+KernelSet optimize(const MaggiSystem& s, const OutputSelection& outputs, JacobianChoice choice) {
   KernelSet ks;
   ks.outputs = outputs;
   std::vector<ex> qd;
@@ -62,7 +62,7 @@ KernelSet optimize(const MaggiSystem& s, const OutputSelection& outputs) {
   std::vector<ex> piv;
   for (const auto& p : s.singular) piv.push_back(p.expression);
   ks.pivots = build_kernel("pivots", piv, {});
-  if (s.jacobian_symbolic) {
+  if (s.jacobian_symbolic && choice != JacobianChoice::forward_ad) {
     const int ns = s.n + s.k;
     std::vector<ex> jac;
     append_mass_and_force(s, jac);
@@ -74,6 +74,8 @@ KernelSet optimize(const MaggiSystem& s, const OutputSelection& outputs) {
       for (int a = 0; a < s.k; ++a) jac.push_back(s.df(a, j));
     }
     ks.jacobian = build_kernel("jacobian", jac, s.steps);
+    ks.jacobian_symbolic = s.k > 0 && (choice == JacobianChoice::symbolic ||
+                                       ks.jacobian.ops <= kSymbolicJacobianMaxRatio * ks.rhs.ops);
   }
   return ks;
 }

@@ -10,7 +10,8 @@ namespace maggi {
 //   reactions:  Mbar lower triangle, f, lambda0 (m), lambda_w row-major (m x k)
 //   kinematics: q' (n);  kinetic_energy: T;  constraint_residuals: a q' + a_t (m)
 //   jacobian:   Mbar lower, f, dq'/dx row-major (n x n_state), then per state j: dMbar_j lower
-//               triangle and df/dx_j (k); empty when the system has no symbolic Jacobian
+//               triangle and df/dx_j (k); empty when the system has no symbolic Jacobian, and
+//               built but not emitted when jacobian_symbolic is false (its ops are reported)
 // In the null-space formulation rhs and reactions are instead: q' (n; rhs only), M lower triangle
 // (n(n+1)/2), h (n), a row-major (m x n), gamma (m).
 // Both: potential_energy: V;  position_residuals: f_k(q,t) of the holonomic rows;
@@ -19,12 +20,26 @@ namespace maggi {
 struct KernelSet {
   Kernel rhs, reactions, kinematics, kinetic_energy, constraint_residuals, jacobian;
   Kernel potential_energy, position_residuals, constraint_matrix, pivots;
+  // Emit the symbolic jacobian kernel (true) or forward-mode AD of rhs (false); see
+  // kSymbolicJacobianMaxRatio.
+  bool jacobian_symbolic = false;
   OutputSelection outputs;  // which of reactions, kinetic_energy + potential_energy, constraint_residuals +
                             // position_residuals were built
 };
 
+// The symbolic Jacobian is kept when its operations are at most this multiple of rhs's: the AD
+// Jacobian costs no code but about (1 + 2 n_state) rhs-sized passes of arithmetic per call
+// (bench/jacobian_bench measures both), so beyond this the symbolic one is larger to compile and
+// not faster enough to pay for it.
+inline constexpr double kSymbolicJacobianMaxRatio = 4.0;
+
+// --jacobian: the rule above (automatic), or the symbolic one wherever the derivation formed it,
+// or always forward-mode AD (for benchmarks and for users who want the smallest header).
+enum class JacobianChoice { automatic, symbolic, forward_ad };
+
 // Only the kernels `outputs` asks for (a scene's outputs:) besides rhs, kinematics and jacobian;
 // the others stay empty and are not emitted.
-KernelSet optimize(const MaggiSystem& sys, const OutputSelection& outputs = {});
+KernelSet optimize(const MaggiSystem& sys, const OutputSelection& outputs = {},
+                   JacobianChoice jacobian = JacobianChoice::automatic);
 
 }  // namespace maggi

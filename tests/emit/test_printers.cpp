@@ -53,17 +53,17 @@ TEST_CASE("C++ printer: powers and functions", "[emit][printer]") {
   auto& s = S();
   CHECK(cpp(pow(s.x, 2)) == "x*x");
   CHECK(cpp(pow(s.x, 3)) == "x*x*x");
-  CHECK(cpp(pow(s.x, 5)) == "std::pow(x, 5)");
-  CHECK(cpp(pow(s.x + s.y, 2)) == "std::pow(x + y, 2)");
+  CHECK(cpp(pow(s.x, 5)) == "pow(x, 5)");
+  CHECK(cpp(pow(s.x + s.y, 2)) == "pow(x + y, 2)");
   CHECK(cpp(pow(s.x, -1)) == "Scalar(1)/x");
   CHECK(cpp(pow(s.x, -2)) == "Scalar(1)/(x*x)");
-  CHECK(cpp(sqrt(s.x)) == "std::sqrt(x)");
-  CHECK(cpp(pow(s.x, numeric(3, 2))) == "std::pow(x, Scalar(3)/Scalar(2))");
-  CHECK(cpp(sin(s.phi)) == "std::sin(phi)");
-  CHECK(cpp(cos(s.phi + s.x)) == "std::cos(x + phi)");
-  CHECK(cpp(exp(s.x)) == "std::exp(x)");
-  CHECK(cpp(log(s.x)) == "std::log(x)");
-  CHECK(cpp(tan(s.x)) == "std::tan(x)");
+  CHECK(cpp(sqrt(s.x)) == "sqrt(x)");
+  CHECK(cpp(pow(s.x, numeric(3, 2))) == "pow(x, Scalar(3)/Scalar(2))");
+  CHECK(cpp(sin(s.phi)) == "sin(phi)");
+  CHECK(cpp(cos(s.phi + s.x)) == "cos(x + phi)");
+  CHECK(cpp(exp(s.x)) == "exp(x)");
+  CHECK(cpp(log(s.x)) == "log(x)");
+  CHECK(cpp(tan(s.x)) == "tan(x)");
 }
 
 TEST_CASE("C++ printer refuses what it cannot print", "[emit][printer]") {

@@ -70,7 +70,11 @@ namespace maggi::test {
         },                                                                                                       \
         [](double t, const double* x, const double* p, const double* u, double* d) {                             \
           NS::pivots<double>(t, x, NS::parameters_from_array(p), NS::inputs_from_array(u), d);                   \
-        }                                                                                                        \
+        },                                                                                                       \
+        [](double t, const double* x, const double* p, const double* u, double* B) {                             \
+          NS::input_jacobian<double>(t, x, NS::parameters_from_array(p), NS::inputs_from_array(u), B);           \
+        },                                                                                                       \
+        NS::input_jacobian_kind                                                                                  \
   }
 
 const std::vector<EmittedModel>& emitted_models() {
@@ -114,6 +118,8 @@ void instantiate_specialized_header() {
   diff_drive_flat::rhs(0.0, x, p, u, xd);
   diff_drive_flat::kinematics(0.0, x, p, u, qd);
   diff_drive_flat::jacobian(0.0, x, p, u, J);
+  double B[diff_drive_flat::n_state * (diff_drive_flat::n_inputs > 0 ? diff_drive_flat::n_inputs : 1)];
+  diff_drive_flat::input_jacobian(0.0, x, p, u, B);
 }
 
 const EmittedModel& emitted_model(const std::string& name) {

@@ -1,6 +1,7 @@
 // Type-erased access to the headers maggi-gen emitted at build time (tests/CMakeLists.txt), so the
-// tests can loop over models. emitted_models.cpp is the only translation unit that includes them,
-// and it is compiled with -Wall -Wextra -Wpedantic -Werror.
+// tests can loop over models. emitted_models.cpp and autodiff_models.cpp (the kernels on
+// automatic-differentiation scalars) are the translation units that include them, both compiled
+// with -Wall -Wextra -Wpedantic -Werror.
 #pragma once
 #include <string>
 #include <vector>
@@ -30,6 +31,8 @@ struct EmittedModel {
   void (*position_residuals)(double t, const double* x, const double* p, const double* u, double* f);
   void (*constraint_matrix)(double t, const double* x, const double* p, const double* u, double* a);
   void (*pivots)(double t, const double* x, const double* p, const double* u, double* d);
+  void (*input_jacobian)(double t, const double* x, const double* p, const double* u, double* B);  // n_state x n_inputs
+  std::string input_jacobian_kind;
 };
 
 const std::vector<EmittedModel>& emitted_models();
