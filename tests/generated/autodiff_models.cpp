@@ -49,36 +49,27 @@ inline Dual1 pow(const Dual1& a, const Dual1& b) {  // constant exponents only, 
   return Dual1(std::pow(a.v, b.v), b.v * std::pow(a.v, b.v - 1) * a.d);
 }
 
-using AD = Eigen::AutoDiffScalar<Eigen::VectorXd>;
+// Fixed-size derivatives, one per state and input (a constant such as the kernels' Scalar(2) then
+// carries zero derivatives of the full size; Eigen's dynamic-size derivatives leave them empty).
+template <int N>
+using AD = Eigen::AutoDiffScalar<Eigen::Matrix<double, N, 1>>;
 
-template <class To, int N>
-void seeded(const double* x, int directions, int first, To* out) {
-  for (int i = 0; i < N; ++i) out[i] = To(x[i], Eigen::VectorXd::Zero(directions));
-  for (int i = 0; i < N; ++i)
-    if (first + i >= 0 && first + i < directions) out[i].derivatives()(first + i) = 1;
-}
+// rhs on AD with d/dx_j in direction j and d/du_j in direction n_state + j: J and B at once
 
 #define MAGGI_AUTODIFF_MODEL(NS)                                                                                   \
   AutodiffModel {                                                                                                  \
     #NS, NS::n_state, NS::n_inputs, std::vector<double>(NS::parameter_defaults.begin(), NS::parameter_defaults.end()), \
-        [](double t, const double* x, const double* p, const double* u, double* J) {                               \
-          constexpr int n = NS::n_state;                                                                           \
-          AD xa[n], fa[n];                                                                                         \
-          seeded<AD, n>(x, n, 0, xa);                                                                              \
-          NS::rhs<AD>(AD(t), xa, NS::cast_parameters<AD>(NS::parameters_from_array(p)),                            \
-                      NS::cast_inputs<AD>(NS::inputs_from_array(u)), fa);                                          \
-          for (int i = 0; i < n; ++i)                                                                              \
-            for (int j = 0; j < n; ++j) J[i * n + j] = fa[i].derivatives().size() ? fa[i].derivatives()(j) : 0.0; \
-        },                                                                                                         \
-        [](double t, const double* x, const double* p, const double* u, double* B) {                               \
-          constexpr int n = NS::n_state, r = NS::n_inputs;                                                         \
-          AD xa[n], ua[r > 0 ? r : 1], fa[n];                                                                      \
-          seeded<AD, n>(x, r, -n, xa);                                                                             \
-          seeded<AD, r>(u, r, 0, ua);                                                                              \
-          NS::rhs<AD>(AD(t), xa, NS::cast_parameters<AD>(NS::parameters_from_array(p)), NS::inputs_from_array(ua), \
-                      fa);                                                                                         \
-          for (int i = 0; i < n; ++i)                                                                              \
-            for (int j = 0; j < r; ++j) B[i * r + j] = fa[i].derivatives().size() ? fa[i].derivatives()(j) : 0.0; \
+        [](double t, const double* x, const double* p, const double* u, double* J, double* B) {                    \
+          constexpr int n = NS::n_state, r = NS::n_inputs, N = n + r;                                              \
+          using S = AD<N>;                                                                                         \
+          S xa[n], ua[r > 0 ? r : 1], fa[n];                                                                       \
+          for (int i = 0; i < n; ++i) xa[i] = S(x[i], N, i);                                                       \
+          for (int i = 0; i < r; ++i) ua[i] = S(u[i], N, n + i);                                                   \
+          NS::rhs<S>(S(t), xa, NS::cast_parameters<S>(NS::parameters_from_array(p)), NS::inputs_from_array(ua), fa); \
+          for (int i = 0; i < n; ++i) {                                                                            \
+            for (int j = 0; j < n; ++j) J[i * n + j] = fa[i].derivatives()(j);                                     \
+            for (int j = 0; j < r; ++j) B[i * r + j] = fa[i].derivatives()(n + j);                                 \
+          }                                                                                                        \
         },                                                                                                         \
         [](double t, const double* x, const double* p, const double* u, int j, double* col) {                      \
           constexpr int n = NS::n_state;                                                                           \
@@ -89,12 +80,13 @@ void seeded(const double* x, int directions, int first, To* out) {
           for (int i = 0; i < n; ++i) col[i] = fd[i].d;                                                            \
         },                                                                                                         \
         [](double t, const double* x, const double* p, const double* u, double* g) {                               \
-          constexpr int n = NS::n_state;                                                                           \
-          AD xa[n];                                                                                                \
-          seeded<AD, n>(x, n, 0, xa);                                                                              \
-          const AD T = NS::kinetic_energy<AD>(AD(t), xa, NS::cast_parameters<AD>(NS::parameters_from_array(p)),    \
-                                              NS::cast_inputs<AD>(NS::inputs_from_array(u)));                      \
-          for (int i = 0; i < n; ++i) g[i] = T.derivatives().size() ? T.derivatives()(i) : 0.0;                    \
+          constexpr int n = NS::n_state, r = NS::n_inputs, N = n + r;                                              \
+          using S = AD<N>;                                                                                         \
+          S xa[n];                                                                                                 \
+          for (int i = 0; i < n; ++i) xa[i] = S(x[i], N, i);                                                       \
+          const S T = NS::kinetic_energy<S>(S(t), xa, NS::cast_parameters<S>(NS::parameters_from_array(p)),        \
+                                            NS::cast_inputs<S>(NS::inputs_from_array(u)));                         \
+          for (int i = 0; i < n; ++i) g[i] = T.derivatives()(i);                                                   \
         }                                                                                                          \
   }
 

@@ -14,9 +14,8 @@ struct AutodiffModel {
   int n_state, n_inputs;
   std::vector<double> parameter_defaults;
   // d(xdot)/dx (n_state x n_state) and d(xdot)/du (n_state x n_inputs), row-major, by Eigen's
-  // AutoDiffScalar on rhs
-  void (*eigen_jacobian)(double t, const double* x, const double* p, const double* u, double* J);
-  void (*eigen_input_jacobian)(double t, const double* x, const double* p, const double* u, double* B);
+  // AutoDiffScalar on rhs (one evaluation, n_state + n_inputs directions)
+  void (*eigen_jacobians)(double t, const double* x, const double* p, const double* u, double* J, double* B);
   // column j of d(xdot)/dx by the test's own dual number (one direction per call)
   void (*dual_column)(double t, const double* x, const double* p, const double* u, int j, double* col);
   // the kinetic energy's gradient in x by AutoDiffScalar (kinetic_energy compiles on it too)

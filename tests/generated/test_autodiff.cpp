@@ -67,9 +67,9 @@ TEST_CASE("emitted jacobian equals Eigen AutoDiffScalar's on rhs", "[generated][
       for (int trial = 0; trial < 20; ++trial) {
         std::vector<double> x, u, p = A.parameter_defaults;
         random_point(d, ns, A.n_inputs, x, u);
-        std::vector<double> J(ns * ns), Jad(ns * ns), col(ns);
+        std::vector<double> J(ns * ns), Jad(ns * ns), Bad(ns * A.n_inputs), col(ns);
         M.jacobian(0.1, x.data(), p.data(), u.data(), J.data());
-        A.eigen_jacobian(0.1, x.data(), p.data(), u.data(), Jad.data());
+        A.eigen_jacobians(0.1, x.data(), p.data(), u.data(), Jad.data(), Bad.data());
         MAGGI_CHECK_VECTORS_SCALED(J, Jad, 1e-12, A.name + " jacobian vs AutoDiffScalar", 1.0);
         // the test's own one-direction dual number gives the same columns (same tolerance)
         for (int j = 0; j < ns; ++j) {
@@ -93,9 +93,9 @@ TEST_CASE("emitted input_jacobian equals Eigen AutoDiffScalar's on rhs", "[gener
       for (int trial = 0; trial < 20; ++trial) {
         std::vector<double> x, u, p = A.parameter_defaults;
         random_point(d, ns, r, x, u);
-        std::vector<double> B(ns * r), Bad(ns * r);
+        std::vector<double> B(ns * r), Bad(ns * r), Jad(ns * ns);
         M.input_jacobian(0.1, x.data(), p.data(), u.data(), B.data());
-        A.eigen_input_jacobian(0.1, x.data(), p.data(), u.data(), Bad.data());
+        A.eigen_jacobians(0.1, x.data(), p.data(), u.data(), Jad.data(), Bad.data());
         // both exact to rounding (tolerance as for the state Jacobian above)
         MAGGI_CHECK_VECTORS_SCALED(B, Bad, 1e-12, A.name + " input_jacobian vs AutoDiffScalar", 1.0);
       }
