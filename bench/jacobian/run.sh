@@ -28,7 +28,7 @@ for m in "${models[@]}"; do
   stem=$(basename "$m")
   "$bin" "$root/models/$m.yaml" --quiet --jacobian ad --namespace "${stem}_ad" -o "$out/${stem}_ad.hpp"
   "$bin" "$root/models/$m.yaml" --quiet --jacobian symbolic --namespace "${stem}_sym" -o "$out/${stem}_sym.hpp"
-  auto_kind=$("$bin" "$root/models/$m.yaml" -o "$out/${stem}_auto.hpp" | sed -n 's/^  jacobian: \([a-z -]*\).*/\1/p' | sed 's/ of rhs//')
+  auto_kind=$("$bin" "$root/models/$m.yaml" -o "$out/${stem}_auto.hpp" | sed -n 's/^  jacobian: \([A-Za-z -]*\).*/\1/p' | sed 's/ of rhs//')
   ops_line=$(grep -m1 '^// Operations after' "$out/${stem}_ad.hpp")
   ops_rhs=$(sed 's/.*rhs \([0-9]*\),.*/\1/' <<<"$ops_line")
   ops_sym=$(grep -m1 '^// Operations after' "$out/${stem}_sym.hpp" | sed -n 's/.*, jacobian \([0-9]*\)$/\1/p')
