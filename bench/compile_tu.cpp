@@ -24,7 +24,8 @@ extern "C" void all_kernels(S t, const S* x, const S* pa, const S* ua, S* out) {
   model::constraint_matrix<S>(t, x, p, u, out);
   model::pivots<S>(t, x, p, u, out);
   if constexpr (requires { reactions(t, x, p, u, out); }) reactions(t, x, p, u, out);
-  if constexpr (requires { kinetic_energy(t, x, p, u); }) out[0] = kinetic_energy(t, x, p, u) + potential_energy(t, x, p, u);
+  if constexpr (requires { kinetic_energy(t, x, p, u); })
+    out[0] = kinetic_energy(t, x, p, u) + potential_energy(t, x, p, u);
   if constexpr (requires { constraint_residuals(t, x, p, u, out); }) {
     constraint_residuals(t, x, p, u, out);
     position_residuals(t, x, p, u, out);

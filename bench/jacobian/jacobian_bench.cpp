@@ -47,7 +47,8 @@ void time_methods(std::vector<Method>& ms, std::vector<double>& x, std::vector<d
 double rel_error(const std::vector<double>& J, const std::vector<long double>& Jref) {
   long double scale = 1, err = 0;
   for (auto v : Jref) scale = std::max(scale, std::abs(v));
-  for (size_t i = 0; i < J.size(); ++i) err = std::max(err, std::abs(static_cast<long double>(J[i]) - Jref[i]));
+  for (size_t i = 0; i < J.size(); ++i)
+    err = std::max(err, std::abs(static_cast<long double>(J[i]) - Jref[i]));
   return static_cast<double>(err / scale);
 }
 
@@ -105,8 +106,10 @@ int main() {
   ms.push_back({[&](const double* xx, double* JJ) { SYM_NS::jacobian<double>(0.1, xx, ps, us, JJ); }});
 #endif
   time_methods(ms, x, J);
-  const double t_rhs = ms[0].best, t_ad = ms[1].best, t_cd = ms[2].best, t_sym = ms.size() > 3 ? ms[3].best : -1e-6;
+  const double t_rhs = ms[0].best, t_ad = ms[1].best, t_cd = ms[2].best,
+               t_sym = ms.size() > 3 ? ms[3].best : -1e-6;
   // one line of key=value pairs for run.sh
-  std::printf("n_state=%d rhs_us=%.4g sym_us=%.4g ad_us=%.4g cd_us=%.4g sym_err=%.3g ad_err=%.3g cd_err=%.3g\n", n,
-              t_rhs * 1e6, t_sym * 1e6, t_ad * 1e6, t_cd * 1e6, err_sym, err_ad, err_cd);
+  std::printf(
+      "n_state=%d rhs_us=%.4g sym_us=%.4g ad_us=%.4g cd_us=%.4g sym_err=%.3g ad_err=%.3g cd_err=%.3g\n", n,
+      t_rhs * 1e6, t_sym * 1e6, t_ad * 1e6, t_cd * 1e6, err_sym, err_ad, err_cd);
 }

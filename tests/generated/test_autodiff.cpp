@@ -1,7 +1,6 @@
 // The emitted kernels on automatic-differentiation scalars (issue 15: autodiff-ready code), and the
 // emitted jacobian / input_jacobian against them and against a closed form.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 
 #include "autodiff_models.hpp"
@@ -30,8 +29,8 @@ void random_point(Draw& d, int ns, int nu, std::vector<double>& x, std::vector<d
 
 // Richardson-extrapolated central differences of rhs in the inputs (as the state Jacobian test of
 // test_generated.cpp): truncation O(h^4) ~ 1e-12 at h = 1e-3, rounding ~ eps/h ~ 1e-13.
-std::vector<double> input_differences(const EmittedModel& M, const std::vector<double>& x, const std::vector<double>& p,
-                                      const std::vector<double>& u) {
+std::vector<double> input_differences(const EmittedModel& M, const std::vector<double>& x,
+                                      const std::vector<double>& p, const std::vector<double>& u) {
   const int ns = M.n + M.k, r = M.n_inputs;
   std::vector<double> B(ns * r), fp(ns), fm(ns);
   for (int j = 0; j < r; ++j) {
@@ -129,9 +128,13 @@ TEST_CASE("sled input_jacobian is the closed form of Eqs. (84)-(86)", "[generate
         M.input_jacobian(0.1, x.data(), p.data(), u.data(), B.data());
         for (int j = 0; j < 3; ++j) {
           const double dv = std::cos(phi) * B[3 * 3 + j] + std::sin(phi) * B[4 * 3 + j], dw = B[5 * 3 + j];
-          const double ev = j == 0 ? std::cos(phi) / m : j == 1 ? std::sin(phi) / m : 0.0, ew = j == 2 ? 1 / I : 0.0;
+          const double ev = j == 0   ? std::cos(phi) / m
+                            : j == 1 ? std::sin(phi) / m
+                                     : 0.0,
+                       ew = j == 2 ? 1 / I : 0.0;
           const double scale = 1 / m + 1 / I;
-          INFO(name << " input " << j << ": dv'/du " << dv << " vs " << ev << ", dw'/du " << dw << " vs " << ew);
+          INFO(name << " input " << j << ": dv'/du " << dv << " vs " << ev << ", dw'/du " << dw << " vs "
+                    << ew);
           CHECK(std::abs(dv - ev) <= 1e-13 * scale);
           CHECK(std::abs(dw - ew) <= 1e-13 * scale);
         }
@@ -169,7 +172,8 @@ TEST_CASE("emitted input_jacobian agrees with finite differences of rhs", "[gene
 // kinetic_energy compiles on AutoDiffScalar too: its gradient in the speeds is the generalized
 // momentum, and it is symmetric in the sense T = 1/2 w . dT/dw for a T quadratic in the speeds
 // (the library models here have no a_t terms): Euler's theorem, a check independent of the header.
-TEST_CASE("kinetic_energy on AutoDiffScalar: Euler's theorem for T quadratic in the speeds", "[generated][autodiff]") {
+TEST_CASE("kinetic_energy on AutoDiffScalar: Euler's theorem for T quadratic in the speeds",
+          "[generated][autodiff]") {
   for (const AutodiffModel& A : maggi::test::autodiff_models()) {
     const EmittedModel& M = emitted_model(A.name);
     DYNAMIC_SECTION(A.name) {
