@@ -1,6 +1,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include <stdexcept>
 
@@ -23,14 +24,23 @@ using detail::num_str;
 std::string paren(const std::string& s, bool wrap) { return wrap ? "(" + s + ")" : s; }
 
 
-std::string integer_text(const numeric& x) {
-  // Integers beyond 2^53 would round in double; models do not produce them, so refuse.
-  if (abs(x) > numeric("9007199254740992")) throw std::invalid_argument("integer too large to print exactly");
-  return num_str(x);
+// Integers up to 2^53 print exactly; a rational with a larger numerator or denominator (1e-18,
+// 23-digit literals, binomial coefficients of (1+x)^64) prints as its nearest long double.
+bool exact(const numeric& x) {
+  static const numeric kMax("9007199254740992");
+  return abs(x.numer()) <= kMax && x.denom() <= kMax;
+}
+std::string integer_text(const numeric& x) { return num_str(x); }
+std::string float_text(const numeric& x) {
+  const double d = x.to_double();
+  if (!std::isfinite(d) || d == 0)
+    throw std::range_error("a constant of the derived equations is outside the range of double: " + num_str(x).substr(0, 40));
+  return fmt::format("Scalar({:.21g}L)", d);
 }
 }  // namespace
 
 std::string CppPrinter::number(const numeric& x, int prec) const {
+  if (x.is_rational() && !exact(x)) return paren(float_text(x), prec > kSum && x.is_negative());
   if (x.is_integer()) {
     std::string s = fmt::format("Scalar({})", integer_text(x));
     return s;
@@ -80,9 +90,13 @@ std::string CppPrinter::product(const ex& e, int prec) const {
   std::string s;
   bool neg = coeff.is_negative();
   numeric c = abs(coeff);
-  if (c.numer() != 1 || num.empty()) num.insert(num.begin(), fmt::format("Scalar({})", integer_text(c.numer())));
+  if (!exact(c)) {
+    num.insert(num.begin(), float_text(c));
+  } else {
+    if (c.numer() != 1 || num.empty()) num.insert(num.begin(), fmt::format("Scalar({})", integer_text(c.numer())));
+    if (c.denom() != 1) den.insert(den.begin(), fmt::format("Scalar({})", integer_text(c.denom())));
+  }
   for (size_t i = 0; i < num.size(); ++i) s += (i ? "*" : "") + num[i];
-  if (c.denom() != 1) den.insert(den.begin(), fmt::format("Scalar({})", integer_text(c.denom())));
   if (den.size() == 1) s += "/" + den[0];
   if (den.size() > 1) {
     std::string d;

@@ -2,12 +2,14 @@
 
 #include <fmt/format.h>
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <regex>
 #include <set>
 #include <sstream>
 
 #include "parse/detail/expr_parser.hpp"
+#include "parse/limits.hpp"
 #include "parse/parse.hpp"
 
 namespace maggi {
@@ -40,8 +42,33 @@ const std::set<std::string> kReserved = {
     "requires", "return", "short", "signed", "sizeof", "static", "static_assert", "static_cast", "struct",
     "switch", "template", "this", "thread_local", "throw", "true", "try", "typedef", "typeid", "typename",
     "union", "unsigned", "using", "virtual", "void", "volatile", "wchar_t", "while", "xor", "xor_eq",
+    // standard C/C++ macros the emitted header sees through <cmath> and <cstddef>: they expand
+    // inside it whatever the name is used for
+    "M_E", "M_LOG2E", "M_LOG10E", "M_LN2", "M_LN10", "M_PI", "M_PI_2", "M_PI_4", "M_1_PI", "M_2_PI",
+    "M_2_SQRTPI", "M_SQRT2", "M_SQRT1_2", "NAN", "INFINITY", "HUGE_VAL", "HUGE_VALF", "HUGE_VALL",
+    "FP_NAN", "FP_INFINITE", "FP_ZERO", "FP_SUBNORMAL", "FP_NORMAL", "FP_ILOGB0", "FP_ILOGBNAN", "FP_FAST_FMA",
+    "MATH_ERRNO", "MATH_ERREXCEPT", "math_errhandling", "EDOM", "ERANGE", "EILSEQ", "errno", "EOF", "NULL",
+    "EXIT_SUCCESS", "EXIT_FAILURE", "RAND_MAX", "CHAR_BIT", "INT_MAX", "INT_MIN", "LONG_MAX", "DBL_MAX",
+    "DBL_MIN", "DBL_EPSILON", "FLT_MAX", "FLT_MIN", "FLT_EPSILON", "LDBL_MAX", "LDBL_EPSILON", "assert",
+    "offsetof", "stdin", "stdout", "stderr", "isfinite", "isinf", "isnan", "isnormal", "signbit", "fpclassify",
+    "isgreater", "isless", "isunordered", "unix", "linux",
     // ours
     "t", "pi", "sin", "cos", "tan", "exp", "log", "sqrt", "pow", "std", "Eigen", "Scalar", "main", "NULL"};
+
+// Functions and types the C library declares at global scope (glibc's <math.h>, <stdlib.h>,
+// <stddef.h>, <stdint.h>): harmless as members and locals, which shadow them, but a model named so
+// emits `namespace exit {`, which collides with them.
+const std::set<std::string> kGlobalLibraryNames = {
+    "exit", "abort", "atexit", "quick_exit", "signal", "raise", "malloc", "calloc", "realloc", "free", "printf",
+    "puts", "memcpy", "memset", "strlen", "system", "getenv", "rand", "srand", "time", "clock", "size_t",
+    "ptrdiff_t", "max_align_t", "int8_t", "int16_t", "int32_t", "int64_t", "uint8_t", "uint16_t", "uint32_t",
+    "uint64_t", "intptr_t", "uintptr_t", "div_t", "ldiv_t", "float_t", "double_t", "abs", "labs", "llabs", "fabs",
+    "div", "fmod", "remainder", "remquo", "fma", "fmax", "fmin", "fdim", "nan", "exp2", "expm1", "log10", "log2",
+    "log1p", "cbrt", "hypot", "asin", "acos", "atan", "atan2", "sinh", "cosh", "tanh", "asinh", "acosh", "atanh",
+    "erf", "erfc", "tgamma", "lgamma", "gamma", "ceil", "floor", "trunc", "round", "lround", "llround",
+    "nearbyint", "rint", "lrint", "llrint", "frexp", "ldexp", "modf", "scalbn", "scalbln", "ilogb", "logb",
+    "nextafter", "nexttoward", "copysign", "j0", "j1", "jn", "y0", "y1", "yn", "drem", "significand", "exp10",
+    "pow10", "finite"};
 
 class ModelParser {
  public:
@@ -92,7 +119,11 @@ class ModelParser {
       if (scalar(*n, "name")) {
         s.name = n->Scalar();
         s.name_loc = loc(*n);
-        check_identifier(s.name, s.name_loc, "model name");
+        if (check_identifier(s.name, s.name_loc, "model name") && kGlobalLibraryNames.count(s.name))
+          d_.error(s.name_loc, fmt::format("model name '{}' is a function or type of the C library", s.name),
+                   fmt::format("the model name becomes the emitted namespace, which would collide with ::{}; "
+                               "rename it, e.g. {}_model",
+                               s.name, s.name));
       }
     }
     if (keys.count("description") && keys["description"].IsScalar()) s.description = keys["description"].Scalar();
@@ -135,6 +166,7 @@ class ModelParser {
                      "write `name: value`, e.g. `m: 1.5`");
             continue;
           }
+          if (!finite_default(par.default_value, loc(it->second), par.name)) continue;
           if (const SceneRequest::Fixed* f = fixed(par.name)) {
             // folded: the scene's number stands for the parameter in every expression
             ctx_.symbols[par.name] = {SymbolEntry::Kind::constant, fixed_value(*f), {}};
@@ -326,10 +358,22 @@ class ModelParser {
     }
     if (kReserved.count(name)) {
       d_.error(l, fmt::format("{} '{}' is a reserved word", what, name),
-               "t is time, pi the constant; C++ keywords and function names cannot be used; rename it");
+               "t is time, pi the constant; C++ keywords, the expression language's functions and standard "
+               "C/C++ macros (M_PI, NAN, INFINITY) would break the emitted header; rename it, e.g. " +
+                   name + "_1");
       return false;
     }
     return true;
+  }
+
+  // .nan, .inf and values beyond the literal range would be emitted as text no compiler takes.
+  bool finite_default(double v, const SourceLoc& l, const std::string& name) {
+    const double lim = std::pow(10.0, limits::kMaxDecimalExponent);
+    if (std::isfinite(v) && std::abs(v) <= lim && (v == 0 || std::abs(v) >= 1 / lim)) return true;
+    d_.error(l, fmt::format("the default value of parameter '{}' is not a finite number in 1e-{} .. 1e{}", name,
+                            limits::kMaxDecimalExponent, limits::kMaxDecimalExponent),
+             "write a finite decimal number, e.g. `m: 1.5`");
+    return false;
   }
 
   bool declare(const std::string& name, const SourceLoc& l, const std::string& what) {
