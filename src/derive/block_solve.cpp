@@ -194,6 +194,8 @@ std::vector<ex> solve_transposed(const matrix& a, const BlockPlan& plan, const s
 std::string describe(const BlockPlan& plan, const GiNaC::lst& config_syms) {
   std::vector<int> sizes;
   for (const auto& c : plan.cols) sizes.push_back(static_cast<int>(c.size()));
+  // no constraints and no completion: the speeds are the q' (a = 1), there is nothing to invert
+  if (sizes.empty()) return "none needed (no constraints: a is the identity)";
   int divisions = 0;
   for (const auto& d : plan.det)
     if (!free_of(d, config_syms)) ++divisions;

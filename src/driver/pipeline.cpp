@@ -7,7 +7,9 @@
 
 #include <cctype>
 #include <chrono>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -86,30 +88,48 @@ std::optional<MaggiSystem> derive_as(ModelSpec& spec, const std::string& formula
 }  // namespace
 
 bool write_atomically(const std::string& path, const std::string& text, std::string& error) {
+  return write_all_atomically({{path, text}}, error);
+}
+
+bool write_all_atomically(const std::vector<std::pair<std::string, std::string>>& files, std::string& error) {
   namespace fs = std::filesystem;
-  fs::path target(path);
-  fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  std::vector<fs::path> tmps;
   std::error_code ec;
-  if (!fs::is_directory(dir, ec)) {
-    error = fmt::format("cannot write {}: folder {} does not exist", path, dir.string());
-    return false;
-  }
-  fs::path tmp = dir / fmt::format(".{}.tmp.{}", target.filename().string(), ::getpid());
-  {
+  auto discard = [&] {
+    for (const auto& t : tmps) fs::remove(t, ec);
+  };
+  // Every temporary first: a file that cannot be written leaves every target as it was.
+  for (const auto& [path, text] : files) {
+    fs::path target(path);
+    fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+    if (!fs::is_directory(dir, ec)) {
+      error = fmt::format("cannot write {}: folder {} does not exist", path, dir.string());
+      discard();
+      return false;
+    }
+    if (fs::is_directory(target, ec)) {
+      error = fmt::format("cannot write {}: it is a folder", path);
+      discard();
+      return false;
+    }
+    fs::path tmp = dir / fmt::format(".{}.tmp.{}", target.filename().string(), ::getpid());
     std::ofstream out(tmp, std::ios::binary);
+    if (out) tmps.push_back(tmp);
     out << text;
     out.close();
     if (!out) {
-      error = fmt::format("cannot write {}", tmp.string());
-      fs::remove(tmp, ec);
+      error = fmt::format("cannot write {}: {}", path, std::strerror(errno));
+      discard();
       return false;
     }
   }
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    error = fmt::format("cannot rename {} to {}: {}", tmp.string(), path, ec.message());
-    fs::remove(tmp, ec);
-    return false;
+  for (size_t i = 0; i < files.size(); ++i) {
+    fs::rename(tmps[i], files[i].first, ec);
+    if (ec) {
+      error = fmt::format("cannot rename {} to {}: {}", tmps[i].string(), files[i].first, ec.message());
+      for (size_t j = i; j < tmps.size(); ++j) fs::remove(tmps[j], ec);
+      return false;
+    }
   }
   return true;
 }
@@ -155,8 +175,9 @@ int run_pipeline(const Options& opt, std::ostream& out, Diagnostics& diags) {
   try {
     sys = derive_as(*spec, formulation, diags);
   } catch (const std::exception& e) {
-    diags.error({opt.model, 0, 0}, std::string("derivation failed: ") + e.what(),
-                "this is a bug in maggi-gen if the model file is valid; please report it with the model");
+    diags.error({opt.model, 1, 1}, std::string("derivation failed: ") + e.what(),
+                "an expression of the model is undefined where the derivation evaluates it (a division by zero or "
+                "a pole once the constraints are applied); if the model looks valid, please report it");
   }
   double t_derive = seconds_since(t1);
   if (!sys) return kModelError;
@@ -217,19 +238,39 @@ int run_pipeline(const Options& opt, std::ostream& out, Diagnostics& diags) {
   try {
     if (!opt.output.empty() || opt.stop_after == Stage::emit) header = emit_header(*spec, *sys, ks, opt.split_at);
     if (opt.latex || opt.latex_doc) latex = emit_latex(*spec, *sys, opt.latex_doc);
+  } catch (const std::range_error& e) {
+    diags.error({opt.model, 1, 1}, std::string("cannot emit the equations: ") + e.what(),
+                "the model's constants combine beyond double; change the units so they stay near 1");
+    return kModelError;
   } catch (const std::exception& e) {
-    diags.error({opt.model, 0, 0}, std::string("emission failed: ") + e.what(), "this is a bug in maggi-gen");
+    diags.error({opt.model, 1, 1}, std::string("emission failed: ") + e.what(),
+                "this is a bug in maggi-gen if the model file is valid; please report it with the model");
     return kModelError;
   }
   double t_emit = seconds_since(t3);
-  if (!opt.output.empty()) {
+  double total = seconds_since(t0);
+  // The header and the stats are written together or not at all (temporaries, then renames).
+  std::vector<std::pair<std::string, std::string>> files;
+  if (!opt.output.empty()) files.emplace_back(opt.output, header);
+  if (!opt.stats.empty()) {
+    std::string json = fmt::format(
+        "{{\"model\": \"{}\", \"n\": {}, \"m\": {}, \"parse_s\": {:.6f}, \"derive_s\": {:.6f}, \"optimize_s\": {:.6f}, "
+        "\"emit_s\": {:.6f}, \"total_s\": {:.6f}, \"ops_after_cse\": {}, \"ops_reactions\": {}, \"ops_all_kernels\": {}, "
+        "\"peak_rss_bytes\": {}, \"strategy\": \"{}\", \"scene\": \"{}\"}}\n",
+        sys->name, sys->n, sys->m, t_parse, t_derive, t_opt, t_emit, total, ks.rhs.ops, ks.reactions.ops,
+        ks.rhs.ops + ks.reactions.ops + ks.kinematics.ops + ks.kinetic_energy.ops + ks.constraint_residuals.ops +
+            ks.jacobian.ops,
+        peak_rss_bytes(), sys->strategy, opt.scene);
+    files.emplace_back(opt.stats, json);
+  }
+  if (!files.empty()) {
     std::string err;
-    if (!write_atomically(opt.output, header, err)) {
-      diags.error({opt.output, 0, 0}, err, "check that the output folder exists and is writable");
+    if (!write_all_atomically(files, err)) {
+      diags.error({opt.output.empty() ? opt.stats : opt.output, 0, 0}, err,
+                  "check that the output folders exist and are writable; nothing was written");
       return kIoError;
     }
   }
-  double total = seconds_since(t0);
   if (opt.latex || opt.latex_doc) {
     out << latex;
   } else {
@@ -241,21 +282,6 @@ int run_pipeline(const Options& opt, std::ostream& out, Diagnostics& diags) {
                          t_derive, t_opt, t_emit);
       out << (opt.output.empty() ? std::string("  no header written (give -o FILE.hpp)\n")
                                  : fmt::format("  header written to {}\n", opt.output));
-    }
-  }
-  if (!opt.stats.empty()) {
-    std::string json = fmt::format(
-        "{{\"model\": \"{}\", \"n\": {}, \"m\": {}, \"parse_s\": {:.6f}, \"derive_s\": {:.6f}, \"optimize_s\": {:.6f}, "
-        "\"emit_s\": {:.6f}, \"total_s\": {:.6f}, \"ops_after_cse\": {}, \"ops_reactions\": {}, \"ops_all_kernels\": {}, "
-        "\"peak_rss_bytes\": {}, \"strategy\": \"{}\", \"scene\": \"{}\"}}\n",
-        sys->name, sys->n, sys->m, t_parse, t_derive, t_opt, t_emit, total, ks.rhs.ops, ks.reactions.ops,
-        ks.rhs.ops + ks.reactions.ops + ks.kinematics.ops + ks.kinetic_energy.ops + ks.constraint_residuals.ops +
-            ks.jacobian.ops,
-        peak_rss_bytes(), sys->strategy, opt.scene);
-    std::string err;
-    if (!write_atomically(opt.stats, json, err)) {
-      diags.error({opt.stats, 0, 0}, err);
-      return kIoError;
     }
   }
   return kOk;

@@ -4,6 +4,8 @@
 #include <iosfwd>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "diag/diagnostics.hpp"
 #include "parse/scene_request.hpp"
@@ -56,6 +58,9 @@ std::optional<Specialization> specialization_for(const std::string& model_path, 
 // Write `text` to `path` through a temporary in the same folder and a rename, so a failure
 // leaves no file created or truncated.
 bool write_atomically(const std::string& path, const std::string& text, std::string& error);
+// Several files, all or none: every temporary is written before the first rename, so one that
+// cannot be written (missing folder, no permission, a folder in the way) leaves every target as it was.
+bool write_all_atomically(const std::vector<std::pair<std::string, std::string>>& files, std::string& error);
 
 // GiNaC orders terms by hash values that include the addresses of type_info objects, so with
 // address-space layout randomization the printed term order (and so the emitted text) changes

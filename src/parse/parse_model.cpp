@@ -307,6 +307,11 @@ class ModelParser {
       d_.error({path_, 1, 1}, "the model has constraints but neither quasi_velocities nor dependent",
                "add `quasi_velocities:` with n - m completing rows (Eq. 19) or `dependent: [...]` (Eq. 36), "
                "or `formulation: null_space`, which needs no completion");
+    } else if (s.formulation != Formulation::null_space) {
+      // no constraints: the speeds are the q' themselves, the Hadamard form with nothing dependent
+      // (Eq. 36 with m = 0), so a is the identity
+      s.completion = Completion::dependent;
+      s.completion_loc = {path_, 1, 1};
     } else {
       s.completion = Completion::none;
     }
@@ -851,6 +856,8 @@ class ModelParser {
     if (request_) {
       sp.scene_file = request_->scene_file;
       sp.outputs = request_->outputs;
+      // speeds from velocities: solve against the constraint rows (src/run, bind_scene)
+      if (request_->velocities_given && s.m() > 0) sp.outputs.residuals = true;
       check_scene_names(s);
       if (d_.has_errors()) return;
     }

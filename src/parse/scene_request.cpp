@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -22,6 +23,26 @@ bool is_number(const std::string& s) {
   return !s.empty() && end == s.c_str() + s.size() && std::isfinite(v);
 }
 
+// yaml-cpp keeps both entries of a repeated key (lookups see the first): the second is an error,
+// in every mapping of the scene, as in model files.
+void check_duplicate_keys(const YAML::Node& n, const std::string& path, Diagnostics& d, int depth = 0) {
+  if (depth > 64) return;  // yaml-cpp bounds the nesting it parses; this only bounds our walk
+  if (n.IsMap()) {
+    std::vector<std::string> seen;
+    for (const auto& kv : n) {
+      if (kv.first.IsScalar()) {
+        const std::string& k = kv.first.Scalar();
+        if (std::find(seen.begin(), seen.end(), k) != seen.end())
+          d.error(at(path, kv.first), fmt::format("duplicate key '{}'", k), "give each key once");
+        seen.push_back(k);
+      }
+      check_duplicate_keys(kv.second, path, d, depth + 1);
+    }
+  } else if (n.IsSequence()) {
+    for (const auto& item : n) check_duplicate_keys(item, path, d, depth + 1);
+  }
+}
+
 }  // namespace
 
 std::string SceneRequest::fingerprint() const {
@@ -32,17 +53,21 @@ std::string SceneRequest::fingerprint() const {
   for (const auto& f : fixed) s += f.name + "=" + f.text + ",";
   s += fmt::format(";outputs={}{}{}{}", int(outputs.state), int(outputs.reactions), int(outputs.energy),
                    int(outputs.residuals));
+  if (velocities_given) s += ";velocities";
   return s;
 }
 
 bool read_scene_request(const YAML::Node& root, const std::string& path, SceneRequest& out, Diagnostics& d) {
   const std::size_t before = d.all().size();
   out.scene_file = path;
+  check_duplicate_keys(root, path, d);
   for (const auto& kv : root) {
     const std::string key = kv.first.Scalar();
     const YAML::Node& v = kv.second;
     if (key == "model" && v.IsScalar()) {
       out.model_file = (std::filesystem::path(path).parent_path() / v.Scalar()).lexically_normal().string();
+    } else if (key == "velocities") {
+      out.velocities_given = true;
     } else if (key == "formulation" && v.IsScalar()) {
       out.formulation = v.Scalar();
     } else if (key == "effects") {

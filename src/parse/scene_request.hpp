@@ -32,6 +32,9 @@ struct SceneRequest {
   OutputSelection outputs{true, false, false, false};  // a scene without `outputs:` wants the state
   std::string formulation;  // the scene's `formulation:` as written (checked by src/run), "" if none
   SourceLoc outputs_at;
+  // `velocities:` given: the initial speeds are solved from coordinate rates, which needs the
+  // constraint residuals in the header whatever outputs: says
+  bool velocities_given = false;
 
   // Everything above that changes the emitted text, as one string (for cache keys).
   std::string fingerprint() const;

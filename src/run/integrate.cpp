@@ -158,14 +158,21 @@ void run_fixed(Stepper& st, Sys sys, State& x, const std::vector<S>& times, Reco
   rec(x, times[0]);
   for (std::size_t k = 1; k < times.size(); ++k) {
     const S a = times[k - 1], len = times[k] - a;
-    const long n = std::max(1L, long(std::ceil(double(len / S(rs.step)) - 1e-9)));
+    // The step count as a double first: len / step may exceed any integer (step: 1e-300), and
+    // converting such a value would be undefined; past the step limit the run stops here.
+    const double steps_here = std::max(1.0, std::ceil(double(len / S(rs.step)) - 1e-9));
+    if (!(steps_here <= double(rs.max_steps - stats.steps)))
+      throw IntegrationError(fmt::format("step limit ({}) reached at t = {:.6g}: step {:g} needs {:.3g} steps over "
+                                         "this output interval",
+                                         rs.max_steps, double(a), rs.step, steps_here),
+                             double(a));
+    const long n = long(steps_here);
     const S h = len / S(n);
     for (long j = 0; j < n; ++j) {
       st.do_step(sys, x, a + S(j) * h, h);
       if (stab.projection()) stab.project(j + 1 == n ? times[k] : a + S(j + 1) * h, &x[0]);
+      check_steps(++stats.steps, rs, double(a + S(j) * h));
     }
-    stats.steps += n;
-    check_steps(stats.steps, rs, double(times[k]));
     rec(x, times[k]);
   }
 }

@@ -150,14 +150,20 @@ std::vector<double> nice_ticks(double lo, double hi, int n) {
   if (!(hi > lo)) return {lo};
   const double raw = (hi - lo) / n, p = std::pow(10.0, std::floor(std::log10(raw)));
   const double step = raw / p < 1.5 ? p : raw / p < 3.5 ? 2 * p : raw / p < 7.5 ? 5 * p : 10 * p;
-  for (double v = std::ceil(lo / step) * step; v <= hi + 1e-9 * step; v += step)
+  // Ticks k * step by an integer count: adding step to a large t (t_start 1e9, span 1e-6) would not
+  // move it, and the loop would never end; a span below the rounding of its ends gets its ends only.
+  const double k0 = std::ceil(lo / step), k1 = std::floor((hi + 1e-9 * step) / step);
+  if (!std::isfinite(step) || !(step > 0) || !(k1 - k0 <= 4.0 * n) || !(k0 * step + step > k0 * step)) return {lo, hi};
+  for (double k = k0; k <= k1; ++k) {
+    const double v = k * step;
     t.push_back(std::abs(v) < 1e-12 * step ? 0.0 : v);
+  }
   return t;
 }
 
 }  // namespace
 
-bool write_csv(const std::string& path, const Columns& c) {
+std::string csv_text(const Columns& c) {
   std::string s;
   for (std::size_t j = 0; j < c.names.size(); ++j) s += (j ? "," : "") + c.names[j];
   s += "\n";
@@ -165,10 +171,10 @@ bool write_csv(const std::string& path, const Columns& c) {
     for (std::size_t j = 0; j < c.names.size(); ++j) s += fmt::format("{}{}", j ? "," : "", c.at(r, j));
     s += "\n";
   }
-  return write_text(path, s);
+  return s;
 }
 
-bool write_time_plot(const std::string& path, const Columns& c, const std::string& title) {
+std::string time_plot_svg(const Columns& c, const std::string& title) {
   const std::size_t np = c.names.size() - 1, nr = c.rows();
   const double W = 720, left = 90, right = 20, ph = 90, gap = 28, top = 40;
   const double H = top + double(np) * (ph + gap) + 30;
@@ -209,11 +215,11 @@ bool write_time_plot(const std::string& path, const Columns& c, const std::strin
   }
   s += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">t</text>\n", left + pw / 2, yb + 28);
   s += "</svg>\n";
-  return write_text(path, s);
+  return s;
 }
 
-bool write_loglog_plot(const std::string& path, const std::vector<Series>& series,
-                       const std::string& title, const std::string& xlabel, const std::string& ylabel) {
+std::string loglog_plot_svg(const std::vector<Series>& series, const std::string& title, const std::string& xlabel,
+                            const std::string& ylabel) {
   const double W = 720, H = 480, left = 70, right = 150, top = 40, bottom = 50;
   const double pw = W - left - right, ph = H - top - bottom;
   double xlo = 1e300, xhi = -1e300, ylo = 1e300, yhi = -1e300;
@@ -265,7 +271,16 @@ bool write_loglog_plot(const std::string& path, const std::vector<Series>& serie
     s += fmt::format("<text x=\"{}\" y=\"{}\">{}</text>\n", left + pw + 42, ly + 4, xml_escape(sr.label));
   }
   s += "</svg>\n";
-  return write_text(path, s);
+  return s;
+}
+
+bool write_csv(const std::string& path, const Columns& c) { return write_text(path, csv_text(c)); }
+bool write_time_plot(const std::string& path, const Columns& c, const std::string& title) {
+  return write_text(path, time_plot_svg(c, title));
+}
+bool write_loglog_plot(const std::string& path, const std::vector<Series>& series, const std::string& title,
+                       const std::string& xlabel, const std::string& ylabel) {
+  return write_text(path, loglog_plot_svg(series, title, xlabel, ylabel));
 }
 
 ProgressBar::ProgressBar(double t0, double t1, std::string label)

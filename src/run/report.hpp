@@ -42,6 +42,9 @@ template <class S> ResidualMaxima residual_maxima(const Problem& pb, const Traje
 // residual_maxima(...).largest()
 template <class S> double max_residual(const Problem& pb, const Trajectory<S>& tr);
 
+// The texts the writers below write (write_all_atomically puts several outputs down together).
+std::string csv_text(const Columns& c);
+std::string time_plot_svg(const Columns& c, const std::string& title);
 bool write_csv(const std::string& path, const Columns& c);
 // One panel per column (t excluded) against t.
 bool write_time_plot(const std::string& path, const Columns& c, const std::string& title);
@@ -51,6 +54,8 @@ struct Series {
   std::vector<double> x, y;  // plotted as log10
 };
 // Log-log lines (work-precision): x axis wall time, y axis error.
+std::string loglog_plot_svg(const std::vector<Series>& series, const std::string& title, const std::string& xlabel,
+                            const std::string& ylabel);
 bool write_loglog_plot(const std::string& path, const std::vector<Series>& series,
                        const std::string& title, const std::string& xlabel,
                        const std::string& ylabel);

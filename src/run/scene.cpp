@@ -2,6 +2,8 @@
 
 #include "run/free_sled.hpp"
 
+#include "parse/limits.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -111,8 +113,10 @@ class SceneReader {
       } else if (key == "t_start") {
         number(v, sc.t_start);
       } else if (key == "t_end") {
+        sc.t_end_at = at(v);
         have_t_end = number(v, sc.t_end);
       } else if (key == "output_interval") {
+        sc.output_interval_at = at(v);
         have_interval = number(v, sc.output_interval);
         if (have_interval && !(sc.output_interval > 0))
           error(at(v), "output_interval must be positive", "e.g. output_interval: 0.1");
@@ -157,7 +161,7 @@ class SceneReader {
       error(sc.at, "the scene has no output interval", "add output_interval: NUMBER");
     if (have_t_end && !(sc.t_end > sc.t_start))
       error(at(root["t_end"]), fmt::format("t_end ({}) must be after t_start ({})", sc.t_end, sc.t_start),
-            "");
+            "t_end is the time the run ends; t_start (default 0) the time it starts");
     if (sc.integrator.method == Method::rk4 && !(sc.integrator.step > 0))
       error(sc.integrator_at.line ? sc.integrator_at : sc.at,
             "rk4 is a fixed-step method and needs a step size", "add step: NUMBER under integrator:");
@@ -194,7 +198,7 @@ class SceneReader {
       out = long(d);
       return true;
     }
-    error(at(n), "expected a non-negative whole number", "");
+    error(at(n), "expected a non-negative whole number", "e.g. max_steps: 1000000");
     return false;
   }
   bool map(const YAML::Node& n, const char* what, const char* example) {
@@ -212,9 +216,17 @@ class SceneReader {
     }
     const fs::path p = fs::path(path_).parent_path() / v.Scalar();
     sc.model_path = p.lexically_normal().string();
-    if (!fs::is_regular_file(p))
+    std::error_code ec;
+    const auto st = fs::status(p, ec);
+    if (!fs::exists(st))
       error(at(v), "unknown model '" + v.Scalar() + "': no such file " + sc.model_path,
             "the model path is relative to the scene file's folder");
+    else if (fs::is_directory(st))
+      error(at(v), "model '" + v.Scalar() + "' is a folder, not a model file: " + sc.model_path,
+            "name the model's YAML file, e.g. model: ../sled.yaml");
+    else if (!fs::is_regular_file(st))
+      error(at(v), "model '" + v.Scalar() + "' is not a regular file: " + sc.model_path,
+            "name the model's YAML file, e.g. model: ../sled.yaml");
   }
 
   // stabilization: none | baumgarte | projection, or {method: baumgarte, alpha: 50}
@@ -249,7 +261,7 @@ class SceneReader {
     for (const auto& kv : v) {
       NamedValue nv{kv.first.Scalar(), 0, at(kv.first)};
       if (std::any_of(out.begin(), out.end(), [&](const NamedValue& o) { return o.name == nv.name; }))
-        error(nv.at, fmt::format("'{}' given twice in {}", nv.name, section), "");
+        error(nv.at, fmt::format("'{}' given twice in {}", nv.name, section), "give each value once");
       else if (number(kv.second, nv.value))
         out.push_back(nv);
     }
@@ -296,6 +308,8 @@ class SceneReader {
         error(at(kv.first), "unknown key '" + key + "' in integrator",
               "integrator keys: method, rtol, atol, step, max_steps");
     }
+    if (!(spec.step >= 0))
+      error(at(v), "step must be 0 (adaptive) or positive", "e.g. step: 0.01");
     if (!(spec.rtol > 0) || !(spec.atol > 0))
       error(at(v), "rtol and atol must be positive", "e.g. rtol: 1e-8, atol: 1e-11");
   }
@@ -384,6 +398,13 @@ bool speeds_from_velocities(const Scene& sc, const CompiledModel& m, const Probl
   const double t0 = pb.t0();
   std::vector<double> x = x0, qd(static_cast<std::size_t>(nq));
   const auto& k = m.f64;
+  // A header generated without them (hand-written, or --header for another scene) cannot say.
+  if (!k.kinematics || (m.n_constraints > 0 && !k.constraint_residuals)) {
+    diags.error(sc.velocities_at,
+                "velocities: needs the model's kinematics and constraint_residuals functions, which this header lacks",
+                "give the speeds under initial:, or generate the header for this scene (maggi-gen MODEL --scene SCENE)");
+    return false;
+  }
   for (int j = 0; j < ns; ++j) x[std::size_t(nq + j)] = 0;
   k.kinematics(t0, x.data(), pb.p.data(), pb.u.data(), qd.data());
   const std::vector<double> qd0 = qd;
@@ -392,14 +413,14 @@ bool speeds_from_velocities(const Scene& sc, const CompiledModel& m, const Probl
   // themselves as speeds (null space) they complete rates not given and reject inconsistent ones.
   const int nc = m.n_constraints;
   std::vector<double> res0(static_cast<std::size_t>(nc)), res(static_cast<std::size_t>(nc));
-  k.constraint_residuals(t0, x.data(), pb.p.data(), pb.u.data(), res0.data());
+  if (nc > 0) k.constraint_residuals(t0, x.data(), pb.p.data(), pb.u.data(), res0.data());
   const Eigen::Index nr = Eigen::Index(rows.size()) + nc;
   Eigen::MatrixXd K(nr, ns);
   Eigen::VectorXd b(nr);
   for (int j = 0; j < ns; ++j) {
     for (int i = 0; i < ns; ++i) x[std::size_t(nq + i)] = i == j ? 1 : 0;
     k.kinematics(t0, x.data(), pb.p.data(), pb.u.data(), qd.data());
-    k.constraint_residuals(t0, x.data(), pb.p.data(), pb.u.data(), res.data());
+    if (nc > 0) k.constraint_residuals(t0, x.data(), pb.p.data(), pb.u.data(), res.data());
     for (std::size_t r = 0; r < rows.size(); ++r)
       K(Eigen::Index(r), j) = qd[std::size_t(rows[r])] - qd0[std::size_t(rows[r])];
     for (int c = 0; c < nc; ++c) K(Eigen::Index(rows.size()) + c, j) = res[std::size_t(c)] - res0[std::size_t(c)];
@@ -506,12 +527,48 @@ std::optional<Problem> bind_scene(const Scene& scene, std::shared_ptr<const Comp
     }
   }
 
-  // time grid t_start + k dt (no accumulated round-off), ending exactly at t_end
+  // time grid t_start + k dt (no accumulated round-off), ending exactly at t_end; checked here, where
+  // a --t-end override has been applied too
   const double span = sc.t_end - sc.t_start;
-  const long n = std::max(1L, long(std::ceil(span / sc.output_interval - 1e-9)));
+  const double rows = std::ceil(span / sc.output_interval - 1e-9) + 1;
+  const SourceLoc interval_at = sc.output_interval_at.line ? sc.output_interval_at : sc.at;
+  if (!(std::isfinite(sc.t_start) && std::isfinite(sc.t_end) && span > 0)) {
+    diags.error(sc.t_end_at.line ? sc.t_end_at : sc.at,
+                fmt::format("t_end ({}) must be finite and after t_start ({})", sc.t_end, sc.t_start),
+                "t_end is the time the run ends; t_start (default 0) the time it starts");
+    return std::nullopt;
+  }
+  if (!(rows <= double(maggi::limits::kMaxOutputRows))) {
+    diags.error(interval_at,
+                fmt::format("output_interval {:g} over t = {:g} .. {:g} gives {:.3g} output rows; the limit is {}",
+                            sc.output_interval, sc.t_start, sc.t_end, rows, maggi::limits::kMaxOutputRows),
+                "choose a larger output_interval (rows = (t_end - t_start) / output_interval)");
+    return std::nullopt;
+  }
+  // consecutive output times must differ in double: below the rounding of t they would coincide
+  if (!(sc.t_start + sc.output_interval > sc.t_start) || !(sc.t_end - sc.output_interval < sc.t_end)) {
+    diags.error(interval_at,
+                fmt::format("output_interval {:g} is below the rounding of t near {:g}", sc.output_interval,
+                            std::max(std::abs(sc.t_start), std::abs(sc.t_end))),
+                "choose a larger output_interval, or shift the times towards 0");
+    return std::nullopt;
+  }
+  const long n = std::max(1L, long(rows) - 1);
   for (long k = 0; k < n; ++k) pb.times.push_back(sc.t_start + double(k) * sc.output_interval);
   pb.times.push_back(sc.t_end);
   pb.update_inputs(pb.t0(), pb.u.data());
+  // inputs are finite over the run (checked at the output times): a NaN input would otherwise
+  // surface later as a singular mass matrix or a failed step
+  for (const auto& in : sc.inputs) {
+    if (m.index_of_input(in.name) < 0) continue;
+    for (double t : in.f.depends_on_time() ? pb.times : std::vector<double>{pb.t0()}) {
+      const double v = in.f(t);
+      if (std::isfinite(v)) continue;
+      diags.error(in.at, fmt::format("input '{}' is {} at t = {:g}", in.name, v, t),
+                  "an input must be finite over the whole run: check divisions, log and sqrt arguments");
+      break;
+    }
+  }
 
   // initial state: every coordinate; speeds from initial: or from velocities:
   pb.x0.assign(std::size_t(m.n_state), 0.0);

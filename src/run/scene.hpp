@@ -68,6 +68,7 @@ struct Scene {
   std::string path;
   std::string model_path;  // resolved relative to the scene file
   SourceLoc at, model_at, initial_at, velocities_at, integrator_at, analytic_at;
+  SourceLoc t_end_at, output_interval_at;  // the values' places (0:0 when absent)
   std::vector<NamedValue> parameters, initial, velocities;  // velocities: "q'" -> value
   std::vector<InputSpec> inputs;
   double t_start = 0, t_end = 0, output_interval = 0;

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "driver/pipeline.hpp"
 #include "run/commands.hpp"
 #include "run/integrate.hpp"
 #include "run/report.hpp"
@@ -46,6 +47,17 @@ int simulate_main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? kOk : kUsage;
   }
+
+  // Overrides are checked as given: a zero, negative or NaN tolerance must not be dropped silently.
+  const auto bad = [&](const char* opt, const char* what) {
+    std::cerr << "error: " << opt << " must be " << what << "\n  hint: e.g. --rtol 1e-8 --atol 1e-11 --step 0.01 "
+              << "--t-end 20\n";
+    return kUsage;
+  };
+  if (app.count("--rtol") && !(rtol > 0 && rtol < 1)) return bad("--rtol", "a number in (0, 1)");
+  if (app.count("--atol") && !(atol > 0 && std::isfinite(atol))) return bad("--atol", "a positive number");
+  if (app.count("--step") && !(step >= 0 && std::isfinite(step))) return bad("--step", "0 (adaptive) or a positive number");
+  if (req.t_end && !std::isfinite(*req.t_end)) return bad("--t-end", "a finite number");
 
   int code = kOk;
   auto session = open_session(req, &code);
@@ -97,12 +109,14 @@ int simulate_main(int argc, char** argv) {
   bar.finish();
 
   const Columns cols = output_columns(pb, tr, sc.outputs);
-  if (!csv_path.empty() && !write_csv(csv_path, cols)) {
-    std::cerr << csv_path << ": error: cannot write the CSV file\n";
-    return kBadInput;
-  }
-  if (!plot_path.empty() && !write_time_plot(plot_path, cols, fmt::format("{}: {}", pb.model->name, sc.path))) {
-    std::cerr << plot_path << ": error: cannot write the plot\n";
+  // The CSV and the plot are written together or not at all (temporaries, then renames).
+  std::vector<std::pair<std::string, std::string>> files;
+  if (!csv_path.empty()) files.emplace_back(csv_path, csv_text(cols));
+  if (!plot_path.empty()) files.emplace_back(plot_path, time_plot_svg(cols, fmt::format("{}: {}", pb.model->name, sc.path)));
+  std::string write_error;
+  if (!files.empty() && !maggi::write_all_atomically(files, write_error)) {
+    std::cerr << "error: " << write_error << "\n  hint: check that the output folders exist and are writable; "
+              << "nothing was written\n";
     return kBadInput;
   }
   if (quiet) return kOk;

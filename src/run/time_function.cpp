@@ -5,6 +5,9 @@
 #include <cmath>
 #include <cstdlib>
 #include <stdexcept>
+#include <string>
+
+#include "parse/limits.hpp"
 
 namespace maggi::run {
 
@@ -67,14 +70,24 @@ class ExpressionParser {
       else return;
     }
   }
+  // Recursion depth, as in the model's expressions (parse/limits.hpp): nested (, calls, signs and
+  // powers each take a level, so 10^5 '(' cannot overflow the stack.
+  struct Nest {
+    ExpressionParser& p;
+    explicit Nest(ExpressionParser& parser) : p(parser) {
+      if (++p.nesting_ > maggi::limits::kMaxNesting)
+        p.fail("expression nested more than " + std::to_string(maggi::limits::kMaxNesting) + " levels deep");
+    }
+    ~Nest() { --p.nesting_; }
+  };
   void unary() {
-    if (eat("-")) { unary(); emit(Op::neg, 0); return; }
-    if (eat("+")) { unary(); return; }
+    if (eat("-")) { Nest n(*this); unary(); emit(Op::neg, 0); return; }
+    if (eat("+")) { Nest n(*this); unary(); return; }
     power();
   }
   void power() {
     primary();
-    if (eat("^") || eat("**")) { unary(); emit(Op::pow, -1); }
+    if (eat("^") || eat("**")) { Nest n(*this); unary(); emit(Op::pow, -1); }
   }
   void primary() {
     skip();
@@ -82,6 +95,7 @@ class ExpressionParser {
     const char c = s_[i_];
     if (std::isdigit(static_cast<unsigned char>(c)) || c == '.') return number();
     if (eat("(")) {
+      Nest n(*this);
       expr();
       if (!eat(")")) fail("expected ')'");
       return;
@@ -90,10 +104,17 @@ class ExpressionParser {
     fail("unexpected '" + std::string(1, c) + "'");
   }
   void number() {
-    const std::string rest(s_.substr(i_));
+    // only the number's own characters (copying the rest of the text for every number would be
+    // quadratic in a long expression)
+    std::size_t j = i_;
+    while (j < s_.size() && (std::isdigit(static_cast<unsigned char>(s_[j])) || s_[j] == '.' || s_[j] == 'e' ||
+                             s_[j] == 'E' || ((s_[j] == '+' || s_[j] == '-') && j > i_ && (s_[j - 1] == 'e' || s_[j - 1] == 'E'))))
+      ++j;
+    const std::string rest(s_.substr(i_, j - i_));
     char* end = nullptr;
     const long double v = std::strtold(rest.c_str(), &end);
     if (end == rest.c_str()) fail("bad number");
+    if (!std::isfinite(v)) fail("number out of range");
     i_ += std::size_t(end - rest.c_str());
     emit(Op::number, +1, v);
   }
@@ -111,6 +132,7 @@ class ExpressionParser {
     for (const auto& [fname, op] : functions) {
       if (id != fname) continue;
       if (!eat("(")) fail("expected '(' after " + id);
+      Nest n(*this);
       expr();
       if (!eat(")")) fail("expected ')'");
       emit(op, 0);
@@ -125,6 +147,7 @@ class ExpressionParser {
   TimeFunction& f_;
   std::size_t i_ = 0;
   int depth_ = 0;
+  int nesting_ = 0;
 };
 
 std::optional<TimeFunction> TimeFunction::parse(std::string_view text, ParseError& err) {

@@ -231,11 +231,6 @@ int work_precision_main(int argc, char** argv) {
                          r.rtol, r.atol, r.step, r.acc.max_error, r.acc.final_error, r.wall_s, r.stats.rhs_evals,
                          r.stats.jacobian_evals, r.stats.steps, r.stats.rejected, r.acc.residual,
                          r.acc.energy_drift, r.status == "ok" ? "ok" : "failed");
-    std::string error;
-    if (!maggi::write_atomically(csv, out, error)) {
-      std::cerr << csv << ": error: cannot write: " << error << "\n";
-      return kBadInput;
-    }
     std::vector<Series> series;
     for (Method m : opt.methods) {
       Series s{name_of(m), {}, {}};
@@ -243,9 +238,15 @@ int work_precision_main(int argc, char** argv) {
         if (r.method == m && r.status == "ok") s.x.push_back(r.wall_s), s.y.push_back(r.acc.max_error);
       series.push_back(s);
     }
-    if (!write_loglog_plot(svg, series, fmt::format("work-precision: {} ({})", pb.model->name, sc.path),
-                           "wall time per run (s)", "max error over the grid")) {
-      std::cerr << svg << ": error: cannot write the plot\n";
+    // both files or neither
+    std::string error;
+    if (!maggi::write_all_atomically(
+            {{csv, out},
+             {svg, loglog_plot_svg(series, fmt::format("work-precision: {} ({})", pb.model->name, sc.path),
+                                   "wall time per run (s)", "max error over the grid")}},
+            error)) {
+      std::cerr << "error: " << error << "\n  hint: check that " << out_dir
+                << " is a writable folder; nothing was written\n";
       return kBadInput;
     }
     fmt::print("\nwrote {} and {}\n", csv, svg);

@@ -29,6 +29,20 @@ const Expected kCases[] = {
     {"malformed_singular_pivot.yaml", 8, 1, "pivot block is singular"},
     {"malformed_effect_key.yaml", 8, 11, "unknown key 'torque' in an effect"},
     {"malformed_effect_velocity_potential.yaml", 7, 35, "velocity phi' is not allowed here"},
+    // hostile input (issue 13): resource limits, non-real values, names the header cannot carry
+    {"malformed_nesting_depth.yaml", 5, 86, "expression nested more than 64 levels deep"},
+    {"malformed_exponent_size.yaml", 5, 61, "exponent 3000 is too large"},
+    {"malformed_expansion_budget.yaml", 5, 18, "grows to about 3.77e+08 terms when expanded"},
+    {"malformed_literal_range.yaml", 5, 18, "number out of range"},
+    {"malformed_literal_digits.yaml", 5, 18, "more than 40 significant digits"},
+    {"malformed_complex_value.yaml", 5, 51, "sqrt(-1) is not a real number"},
+    {"malformed_log_negative.yaml", 5, 51, "log(-1) is not a real number"},
+    {"malformed_symbolic_exponent.yaml", 5, 53, "the exponent must be a number"},
+    {"malformed_zero_divisor.yaml", 5, 18, "which is identically zero"},
+    {"malformed_pow_zero_zero.yaml", 5, 52, "pow(0,0) is undefined"},
+    {"malformed_nan_default.yaml", 4, 17, "default value of parameter 'm' is not a finite number"},
+    {"malformed_macro_name.yaml", 4, 30, "parameter 'M_PI' is a reserved word"},
+    {"malformed_library_model_name.yaml", 2, 7, "model name 'exit' is a function or type of the C library"},
 };
 }  // namespace
 

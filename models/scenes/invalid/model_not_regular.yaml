@@ -1,0 +1,5 @@
+# must fail: model: names a device, not a model file
+model: /dev/null
+initial: {x: 0, y: 0, phi: 0, v: 0.3, w: 2.0}
+t_end: 2
+output_interval: 0.1
