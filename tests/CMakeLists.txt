@@ -73,6 +73,12 @@ target_link_libraries(test_generated PRIVATE maggi_emitted_models)
 # CLI-level checks: nothing half-written on error; the LaTeX document compiles.
 add_test(NAME cli_errors_leave_no_output
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/errors_leave_no_output.sh $<TARGET_FILE:maggi-gen> ${PROJECT_SOURCE_DIR})
+# Issue 13: every must-fail model and scene through the CLI from an empty cache, runtime limits,
+# all-or-none outputs (needs the runtime for simulate).
+if(TARGET maggi_run)
+  add_test(NAME cli_hostile_inputs
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/hostile_inputs.sh $<TARGET_FILE:maggi-gen> ${PROJECT_SOURCE_DIR})
+endif()
 if(PDFLATEX)
   add_test(NAME latex_document_compiles
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/latex_compiles.sh $<TARGET_FILE:maggi-gen> ${PROJECT_SOURCE_DIR} ${PDFLATEX})

@@ -33,6 +33,16 @@ TEST_CASE("each bad-scene class is a clear error at its place", "[scene]") {
       {"unknown_output.yaml", ":3:18: error: unknown output 'forces'"},
       {"fixed_and_set.yaml", ":4:22: error: parameter 's' is fixed by this scene and cannot also be set"},
       {"analytic_with_forces.yaml", ":7:11: error: analytic: free_sled needs the force-free sled: the model's w' = -0.125 differs"},
+      // hostile input (issue 13)
+      {"duplicate_key.yaml", ":5:1: error: duplicate key 't_end'"},
+      {"output_rows.yaml", ":5:18: error: output_interval 1e-09 over t = 0 .. 20 gives 2e+10 output rows; the limit is 10000000"},
+      {"output_interval_rounding.yaml", ":6:18: error: output_interval 1e-09 is below the rounding of t near 1e+09"},
+      {"input_not_finite.yaml", ":3:16: error: input 'M' is -inf at t = 0"},
+      {"deep_input_expression.yaml", ":3:85: error: bad input expression for 'M': expression nested more than 64 levels deep"},
+      {"model_is_folder.yaml", ":2:8: error: model '../..' is a folder, not a model file"},
+      {"model_not_regular.yaml", ":2:8: error: model '/dev/null' is not a regular file"},
+      {"t_end_before_start.yaml", ":5:8: error: t_end (1) must be after t_start (5)"},
+      {"negative_step.yaml", ":6:13: error: step must be 0 (adaptive) or positive"},
   };
   std::set<std::string> covered;
   for (const auto& [file, expected] : cases) {
