@@ -41,3 +41,16 @@ if(TARGET maggi_run)
   target_compile_definitions(bench_scenes PRIVATE MAGGI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   maggi_warnings(bench_scenes)
 endif()
+
+# Fuzzing (issue 13): configure with clang and -DMAGGI_FUZZ=ON (scripts/fuzz.sh does), then build
+# fuzz_parsers: libFuzzer over the model parser, the scene request reader and input expressions.
+option(MAGGI_FUZZ "Build the libFuzzer target fuzz_parsers (needs clang)" OFF)
+if(MAGGI_FUZZ)
+  # the parse stage's sources only (not all of maggi_core): the CI stage builds it in about a minute
+  add_executable(fuzz_parsers EXCLUDE_FROM_ALL tests/fuzz/fuzz_parsers.cpp src/run/time_function.cpp
+    src/diag/diagnostics.cpp src/parse/parse_model.cpp src/parse/expr_parser.cpp src/parse/scene_request.cpp)
+  target_include_directories(fuzz_parsers PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(fuzz_parsers PRIVATE PkgConfig::GINAC fmt::fmt yaml-cpp)
+  target_link_options(fuzz_parsers PRIVATE -fsanitize=fuzzer)
+  maggi_warnings(fuzz_parsers)
+endif()

@@ -5,7 +5,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(g++ cmake ninja-build pkg-config libginac-dev libcln-dev libeigen3-dev libfmt-dev catch2
-          libyaml-cpp-dev libcli11-dev libboost-dev libsundials-dev texlive-latex-base)
+          libyaml-cpp-dev libcli11-dev libboost-dev libsundials-dev texlive-latex-base
+          clang-14 libclang-rt-14-dev)  # clang: the fuzzing stage of .ci/run (scripts/fuzz.sh)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -18,5 +19,6 @@ if [ ${#missing[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
 
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+# MAGGI_WERROR=ON (set by .ci/run): warnings in the project's own code are errors
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DMAGGI_WERROR="${MAGGI_WERROR:-OFF}" >/dev/null
 cmake --build build --parallel "$(nproc)"

@@ -125,7 +125,7 @@ void integrate_cvode(const Problem& pb, const RunSettings& rs, Trajectory<double
                            "stabilization: baumgarte",
                            pb.t0());
   CvodeUser user{pb, pb.model->kernels<double>(), pb.p, pb.u, std::vector<double>(std::size_t(n) * std::size_t(n)),
-                 stats, stab, std::vector<double>(std::size_t(n)), {}};
+                 stats, stab, std::vector<double>(std::size_t(n)), {}, {}};
   Sundials s;
   check(SUNContext_Create(nullptr, &s.ctx), "SUNContext_Create");
   s.y = N_VNew_Serial(n, s.ctx);

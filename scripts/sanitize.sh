@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# The sanitizer stage (issue 13): the CLI and the parse, derive and emit tests built with
+# AddressSanitizer and UndefinedBehaviorSanitizer (float-cast-overflow included; any report is
+# fatal) into build-asan/, then run: those tests, and the CLI checks that drive every must-fail
+# model and scene, simulate, the runtime limits and the all-or-none outputs through the binary.
+# The runtime's own Catch2 suite (test_run) is left to the normal build: it spends its time
+# compiling models, which an instrumented build would not check more.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMAGGI_SANITIZE=ON -DMAGGI_WERROR=ON >/dev/null
+cmake --build build-asan --target maggi-gen test_parse test_derive test_emit --parallel "$(nproc)"
+# leaks: GiNaC keeps its flyweights until exit, which LeakSanitizer would report
+export ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
+cd build-asan
+ctest --output-on-failure --timeout 900 -R '^(test_parse|test_derive|test_emit|cli_errors_leave_no_output|cli_hostile_inputs)$'
