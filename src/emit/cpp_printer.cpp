@@ -25,7 +25,8 @@ std::string paren(const std::string& s, bool wrap) { return wrap ? "(" + s + ")"
 
 
 // Integers up to 2^53 print exactly; a rational with a larger numerator or denominator (1e-18,
-// 23-digit literals, binomial coefficients of (1+x)^64) prints as its nearest long double.
+// 23-digit literals, binomial coefficients of (1+x)^64) prints as its nearest double (relative
+// error 1.1e-16, the precision the emitted code computes in by default).
 bool exact(const numeric& x) {
   static const numeric kMax("9007199254740992");
   return abs(x.numer()) <= kMax && x.denom() <= kMax;

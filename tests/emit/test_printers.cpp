@@ -71,7 +71,15 @@ TEST_CASE("C++ printer refuses what it cannot print", "[emit][printer]") {
   CHECK_THROWS_AS(cpp(s.unnamed), std::invalid_argument);
   CHECK_THROWS_AS(cpp(atan(s.x)), std::invalid_argument);
   CHECK_THROWS_AS(cpp(pow(s.x, s.y)), std::invalid_argument);
-  CHECK_THROWS_AS(cpp(numeric("123456789012345678901234567890")), std::invalid_argument);
+  // beyond double's range: no literal would hold it (issue 13: a located range error upstream)
+  CHECK_THROWS_AS(cpp(pow(numeric(10), 400)), std::range_error);
+}
+
+TEST_CASE("C++ printer: constants beyond 2^53 as their nearest double", "[emit][printer]") {
+  // they were refused ("a bug in maggi-gen"); expected texts are Python's '%.21g' % float(value)
+  CHECK(cpp(numeric("123456789012345678901234567890")) == "Scalar(1.23456789012345677878e+29L)");
+  CHECK(cpp(numeric(1, 1000000) * numeric(1, 1000000) * numeric(1, 1000000)) == "Scalar(1.00000000000000007154e-18L)");
+  CHECK(cpp(numeric(9007199254740993) * S().x) == "Scalar(9007199254740992L)*x");
 }
 
 TEST_CASE("LaTeX printer: nodes", "[emit][printer]") {
