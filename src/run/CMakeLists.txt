@@ -14,6 +14,8 @@ add_library(maggi_run STATIC
   cvode.cpp
   free_sled.cpp
   integrate.cpp
+  linearize.cpp
+  linearize_command.cpp
   model_source.cpp
   report.cpp
   scene.cpp
@@ -23,8 +25,9 @@ add_library(maggi_run STATIC
   work_precision.cpp)
 # headers are included as "run/..." like the stages' ("driver/...")
 target_include_directories(maggi_run PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(maggi_run PUBLIC maggi_core PRIVATE Boost::headers CLI11::CLI11 fmt::fmt
-                      yaml-cpp Eigen3::Eigen ${maggi_sundials_libs} ${CMAKE_DL_LIBS})
+# Eigen is public: linearize.hpp hands out its matrices
+target_link_libraries(maggi_run PUBLIC maggi_core Eigen3::Eigen PRIVATE Boost::headers CLI11::CLI11 fmt::fmt
+                      yaml-cpp ${maggi_sundials_libs} ${CMAKE_DL_LIBS})
 target_include_directories(maggi_run SYSTEM PRIVATE ${SUNDIALS_INCLUDE_DIR})
 maggi_warnings(maggi_run)
 # Boost 1.74's uBLAS (needed by odeint's rosenbrock4) calls std::allocator::construct, removed in

@@ -423,6 +423,8 @@ std::shared_ptr<const CompiledModel> load(const fs::path& so, const std::string&
   drop_absent(m->f80, ex);
   m->jacobian_kind = header_has_jacobian() ? jacobian_kind : "central differences (shim: the header has none)";
   m->analytic_jacobian = header_has_jacobian() && jacobian_kind != "central-differences";
+  m->input_jacobian_kind =
+      header_has_input_jacobian() ? input_jacobian_kind : "central differences (shim: the header has none)";
   m->default_parameters.resize(std::size_t(m->n_parameters));
   m->default_inputs.resize(std::size_t(m->n_inputs));
   defaults_p(m->default_parameters.data());

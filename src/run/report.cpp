@@ -212,6 +212,64 @@ bool write_time_plot(const std::string& path, const Columns& c, const std::strin
   return write_text(path, s);
 }
 
+bool write_panels_plot(const std::string& path, const std::vector<Panel>& panels, const std::vector<double>& markers,
+                       const std::string& title, const std::string& xlabel) {
+  const double W = 720, left = 90, right = 20, ph = 220, gap = 36, top = 40;
+  const double H = top + double(panels.size()) * (ph + gap) + 30;
+  const double pw = W - left - right;
+  double x0 = std::numeric_limits<double>::infinity(), x1 = -x0;
+  for (const auto& p : panels)
+    for (const auto& sr : p.series)
+      for (double v : sr.x)
+        if (std::isfinite(v)) x0 = std::min(x0, v), x1 = std::max(x1, v);
+  if (!(x1 > x0)) x0 = 0, x1 = 1;
+  const auto X = [&](double v) { return left + (v - x0) / (x1 - x0) * pw; };
+  std::string s = svg_open(W, H);
+  s += fmt::format("<text x=\"{}\" y=\"22\" font-size=\"14\" text-anchor=\"middle\">{}</text>\n", W / 2,
+                   xml_escape(title));
+  for (std::size_t j = 0; j < panels.size(); ++j) {
+    const double y0 = top + double(j) * (ph + gap);
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const auto& sr : panels[j].series)
+      for (double v : sr.y)
+        if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+    if (!(hi >= lo)) lo = 0, hi = 1;
+    if (hi - lo <= 1e-300 + 1e-12 * std::abs(hi)) lo -= 0.5 * (1 + std::abs(lo)), hi += 0.5 * (1 + std::abs(hi));
+    const auto Y = [&](double v) { return y0 + ph - (v - lo) / (hi - lo) * ph; };
+    s += fmt::format("<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"#999\"/>\n",
+                     left, y0, pw, ph);
+    s += fmt::format("<text transform=\"translate(16,{}) rotate(-90)\" text-anchor=\"middle\">{}</text>\n",
+                     y0 + ph / 2, xml_escape(panels[j].label));
+    for (double v : nice_ticks(lo, hi, 6)) {
+      s += fmt::format("<line x1=\"{0}\" x2=\"{1}\" y1=\"{2:.2f}\" y2=\"{2:.2f}\" stroke=\"#eee\"/>\n", left, left + pw, Y(v));
+      s += fmt::format("<text x=\"{}\" y=\"{:.2f}\" text-anchor=\"end\" fill=\"#555\">{:g}</text>\n", left - 6, Y(v) + 4, v);
+    }
+    if (lo < 0 && hi > 0)
+      s += fmt::format("<line x1=\"{0}\" x2=\"{1}\" y1=\"{2:.2f}\" y2=\"{2:.2f}\" stroke=\"#555\"/>\n", left, left + pw, Y(0));
+    for (double m : markers)
+      if (m >= x0 && m <= x1)
+        s += fmt::format("<line x1=\"{0:.2f}\" x2=\"{0:.2f}\" y1=\"{1}\" y2=\"{2}\" stroke=\"#d62728\" "
+                         "stroke-dasharray=\"4,3\"/>\n",
+                         X(m), y0, y0 + ph);
+    for (std::size_t k = 0; k < panels[j].series.size(); ++k) {
+      const auto& sr = panels[j].series[k];
+      std::string pts;
+      for (std::size_t i = 0; i < sr.x.size() && i < sr.y.size(); ++i)
+        if (std::isfinite(sr.x[i]) && std::isfinite(sr.y[i])) pts += fmt::format("{:.2f},{:.2f} ", X(sr.x[i]), Y(sr.y[i]));
+      s += fmt::format("<polyline fill=\"none\" stroke=\"{}\" stroke-width=\"1.5\" points=\"{}\"><title>{}</title></polyline>\n",
+                       kPalette[k % 8], pts, xml_escape(sr.label));
+    }
+  }
+  const double yb = top + double(panels.size()) * (ph + gap) - gap;
+  for (double t : nice_ticks(x0, x1, 8)) {
+    s += fmt::format("<line x1=\"{0}\" x2=\"{0}\" y1=\"{1}\" y2=\"{2}\" stroke=\"#999\"/>\n", X(t), yb, yb + 4);
+    s += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{:g}</text>\n", X(t), yb + 16, t);
+  }
+  s += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{}</text>\n", left + pw / 2, yb + 28, xml_escape(xlabel));
+  s += "</svg>\n";
+  return write_text(path, s);
+}
+
 bool write_loglog_plot(const std::string& path, const std::vector<Series>& series,
                        const std::string& title, const std::string& xlabel, const std::string& ylabel) {
   const double W = 720, H = 480, left = 70, right = 150, top = 40, bottom = 50;

@@ -55,6 +55,15 @@ bool write_loglog_plot(const std::string& path, const std::vector<Series>& serie
                        const std::string& title, const std::string& xlabel,
                        const std::string& ylabel);
 
+// Linear axes, one panel per entry, each with its lines (Series x, y as they are) and a legend-free
+// colour per line; vertical dashed lines at `markers` (e.g. critical values of a sweep).
+struct Panel {
+  std::string label;
+  std::vector<Series> series;
+};
+bool write_panels_plot(const std::string& path, const std::vector<Panel>& panels, const std::vector<double>& markers,
+                       const std::string& title, const std::string& xlabel);
+
 // A bar on stderr, drawn only when stderr is a terminal and the run has taken over ~1 s.
 class ProgressBar {
  public:

@@ -65,7 +65,8 @@ std::string method_list() {
 // Reads one YAML document into a Scene, collecting every error it can find.
 class SceneReader {
  public:
-  SceneReader(const std::string& path, Diagnostics& diags) : path_(path), diags_(diags) {}
+  SceneReader(const std::string& path, Diagnostics& diags, ScenePurpose purpose)
+      : path_(path), diags_(diags), purpose_(purpose) {}
 
   std::optional<Scene> read() {
     YAML::Node root;
@@ -81,6 +82,7 @@ class SceneReader {
     }
     Scene sc;
     sc.path = path_;
+    sc.purpose = purpose_;
     sc.at = {path_, 1, 1};
     if (!root.IsMap()) {
       error(at(root), "a scene must be a YAML mapping (model:, parameters:, initial:, t_end:, ...)",
@@ -138,11 +140,13 @@ class SceneReader {
           sc.formulation = v.Scalar();
       } else if (key == "stabilization") {
         read_stabilization(v, sc.stabilization);
+      } else if (key == "operating_point") {
+        read_operating_point(kv.first, v, sc);
       } else {
         error(at(kv.first), "unknown key '" + key + "' in scene",
               "scene keys: model, description, effects, fixed, parameters, inputs, initial, velocities, "
               "t_start, t_end, output_interval, outputs, integrator, analytic, work_precision, formulation, "
-              "stabilization");
+              "stabilization, operating_point");
       }
     }
     for (const auto& f : sc.request.fixed)
@@ -152,6 +156,25 @@ class SceneReader {
                 fmt::format("fixed: (line {}) folds it into the generated code; give it in one place", f.at.line));
     if (!have_model)
       error(sc.at, "the scene names no model", "add model: PATH (relative to the scene file)");
+    if (purpose_ == ScenePurpose::linearize) {
+      // no time span needed; the operating point becomes the bound state (missing values 0)
+      if (!have_t_end) sc.t_end = sc.t_start + 1, have_t_end = true;
+      if (!have_interval) sc.output_interval = sc.t_end - sc.t_start, have_interval = true;
+      if (sc.operating_point) {
+        auto& op = *sc.operating_point;
+        sc.initial = op.coordinates;  // it replaces initial: (a scene may serve simulate too)
+        sc.initial.insert(sc.initial.end(), op.speeds.begin(), op.speeds.end());
+        sc.velocities = op.velocities;
+        sc.initial_at = sc.velocities_at = op.at;
+        for (const auto& in : op.inputs) {
+          std::erase_if(sc.inputs, [&](const InputSpec& s) { return s.name == in.name; });
+          sc.inputs.push_back({in.name, TimeFunction::constant(in.value), in.at});
+        }
+      } else if (sc.initial.empty() && sc.velocities.empty()) {
+        error(sc.at, "the scene has no operating point",
+              "add operating_point: {coordinates: {...}, speeds: {...}} (see src/run/README.md, Linearize)");
+      }
+    }
     if (!have_t_end) error(sc.at, "the scene has no end time", "add t_end: NUMBER");
     if (!have_interval)
       error(sc.at, "the scene has no output interval", "add output_interval: NUMBER");
@@ -242,6 +265,61 @@ class SceneReader {
     }
     if (st.alpha > 0 && st.method != Stabilization::baumgarte)
       error(st.at, "alpha is the Baumgarte gain: it needs method: baumgarte", hint);
+  }
+
+  void read_names(const YAML::Node& v, std::vector<NamedValue>& out, const char* section) {
+    if (!v.IsSequence()) {
+      error(at(v), std::string(section) + " must be a list of names", "e.g. [theta, spin_rate]");
+      return;
+    }
+    for (const auto& n : v) {
+      if (!n.IsScalar()) error(at(n), std::string(section) + ": expected a name", "");
+      else out.push_back({n.Scalar(), 0, at(n)});
+    }
+  }
+
+  // operating_point: {coordinates: {..}, speeds: {..}, velocities: {"q'": ..}, inputs: {..},
+  //                   solve: [..], free: [..], cyclic: [..], conditions: [".."], tolerance: 1e-9}
+  void read_operating_point(const YAML::Node& key, const YAML::Node& v, Scene& sc) {
+    OperatingPointSpec op;
+    op.at = at(key);
+    if (!map(v, "operating_point", "{coordinates: {theta: 0}, speeds: {spin_rate: 10}}")) {
+      sc.operating_point = op;
+      return;
+    }
+    for (const auto& kv : v) {
+      const std::string k = kv.first.Scalar();
+      const YAML::Node& n = kv.second;
+      if (k == "coordinates") read_values(n, op.coordinates, "coordinates");
+      else if (k == "speeds") read_values(n, op.speeds, "speeds");
+      else if (k == "velocities") read_values(n, op.velocities, "velocities");
+      else if (k == "inputs") read_values(n, op.inputs, "inputs");
+      else if (k == "solve") read_names(n, op.solve, "solve");
+      else if (k == "free") read_names(n, op.free, "free");
+      else if (k == "cyclic") op.cyclic_given = true, read_names(n, op.cyclic, "cyclic");
+      else if (k == "tolerance") {
+        op.tolerance_at = at(n);
+        if (number(n, op.tolerance) && !(op.tolerance > 0))
+          error(at(n), "tolerance must be positive", "e.g. tolerance: 1e-9");
+      } else if (k == "conditions") {
+        if (!n.IsSequence()) {
+          error(at(n), "conditions must be a list of expressions (each held at zero)",
+                "e.g. conditions: [\"x'^2 + y'^2 - (2*psi')^2\"]");
+          continue;
+        }
+        for (const auto& c : n) {
+          SourceLoc loc = at(c);
+          if (c.Tag() == "!") loc.col += 1;  // quoted: the text starts after the quote
+          if (!c.IsScalar()) error(at(c), "a condition is an expression", "");
+          else op.conditions.push_back({c.Scalar(), loc});
+        }
+      } else {
+        error(at(kv.first), "unknown key '" + k + "' in operating_point",
+              "operating_point keys: coordinates, speeds, velocities, inputs, solve, free, cyclic, conditions, "
+              "tolerance");
+      }
+    }
+    sc.operating_point = std::move(op);
   }
 
   void read_values(const YAML::Node& v, std::vector<NamedValue>& out, const char* section) {
@@ -342,12 +420,13 @@ class SceneReader {
 
   std::string path_;
   Diagnostics& diags_;
+  ScenePurpose purpose_;
 };
 
 }  // namespace
 
-std::optional<Scene> load_scene(const std::string& path, Diagnostics& diags) {
-  auto sc = SceneReader(path, diags).read();
+std::optional<Scene> load_scene(const std::string& path, Diagnostics& diags, ScenePurpose purpose) {
+  auto sc = SceneReader(path, diags, purpose).read();
   if (!sc) return sc;
   auto& wp = sc->work_precision;
   if (wp.rtols.empty())
@@ -542,7 +621,7 @@ std::optional<Problem> bind_scene(const Scene& scene, std::shared_ptr<const Comp
     }
     if (!given[std::size_t(i)]) missing.push_back(m.state_names[std::size_t(i)]);
   }
-  if (!missing.empty()) {
+  if (!missing.empty() && sc.purpose != ScenePurpose::linearize) {  // an operating point's missing values are 0
     const SourceLoc where = sc.initial_at.line ? sc.initial_at : sc.at;
     diags.error(where, "missing initial value for " + join(missing),
                       "initial: must give every state of model " + m.name + ": " + state_list(m) +

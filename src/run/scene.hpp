@@ -64,8 +64,32 @@ struct StabilizationSpec {
   SourceLoc at;
 };
 
+// The `operating_point:` section `maggi-gen linearize` reads (src/run/linearize.hpp): state values
+// (guesses for what is solved), inputs, and what is solved for.
+struct OperatingPointSpec {
+  SourceLoc at;
+  std::vector<NamedValue> coordinates, speeds, velocities, inputs;  // velocities: "q'" -> value
+  std::vector<NamedValue> solve;   // coordinates the holonomic rows fix (Newton); value unused
+  std::vector<NamedValue> free;    // state values the steady-motion solver completes; value unused
+  std::vector<NamedValue> cyclic;  // optional: the cyclic coordinates to drop (else detected)
+  bool cyclic_given = false;
+  struct Condition {
+    std::string text;  // an expression in states, rates q', parameters, inputs: held at 0
+    SourceLoc at;
+  };
+  std::vector<Condition> conditions;
+  double tolerance = 1e-9;  // steady: |d/dt| of the reduced states <= tolerance * scale
+  SourceLoc tolerance_at;
+};
+
+// What a scene is loaded for: `simulate`/`work-precision` need a time span and every initial
+// value; `linearize` needs neither (its operating_point: gives the state, missing values are 0).
+enum class ScenePurpose { simulate, linearize };
+
 struct Scene {
   std::string path;
+  ScenePurpose purpose = ScenePurpose::simulate;
+  std::optional<OperatingPointSpec> operating_point;
   std::string model_path;  // resolved relative to the scene file
   SourceLoc at, model_at, initial_at, velocities_at, integrator_at, analytic_at;
   std::vector<NamedValue> parameters, initial, velocities;  // velocities: "q'" -> value
@@ -83,7 +107,8 @@ struct Scene {
   WorkPrecisionSpec work_precision;
 };
 
-std::optional<Scene> load_scene(const std::string& path, Diagnostics& diags);
+std::optional<Scene> load_scene(const std::string& path, Diagnostics& diags,
+                                ScenePurpose purpose = ScenePurpose::simulate);
 
 // A scene checked against its model: everything the integrators need, in the model's order.
 struct Problem {

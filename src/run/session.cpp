@@ -63,7 +63,7 @@ std::optional<std::string> memoized_model_header(const std::string& model_path,
 
 std::optional<Session> open_session(const SessionRequest& req, int* exit_code) {
   Diagnostics diags;
-  auto scene = load_scene(req.scene_path, diags);
+  auto scene = load_scene(req.scene_path, diags, req.purpose);
   if (!scene) {
     std::cerr << format(diags);
     *exit_code = kBadInput;
@@ -88,6 +88,20 @@ std::optional<Session> open_session(const SessionRequest& req, int* exit_code) {
     }
     name = namespace_of(*header);
   } else {
+    if (req.purpose == ScenePurpose::linearize) {
+      // the analysis needs f(q,t), a q' + a_t and T: asked for where the model allows them (a
+      // model without constraints has no residuals; try quietly, keep what the scene asked else)
+      for (const bool residuals : {true, false}) {
+        Scene trial = *scene;
+        trial.request.outputs.residuals = trial.request.outputs.residuals || residuals;
+        trial.request.outputs.energy = true;
+        Diagnostics quiet;
+        if (scene_specialization(trial, quiet)) {
+          scene->request = trial.request;
+          break;
+        }
+      }
+    }
     // checked on every run (a cached header says nothing about the scene's names)
     specialization = scene_specialization(*scene, diags);
     std::cerr << format(diags);

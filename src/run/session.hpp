@@ -44,6 +44,9 @@ struct SessionRequest {
   std::string scene_path;
   std::string header_path;  // optional: use this header instead of running the pipeline
   std::optional<double> t_end;  // optional: override the scene's end time
+  // linearize: no time span needed, the operating_point: is the state, and the header also gets
+  // the residual kernels (f(q,t), a q' + a_t) and the energy where the model allows them
+  ScenePurpose purpose = ScenePurpose::simulate;
 };
 
 // Prints diagnostics to stderr; on failure sets *exit_code.
