@@ -48,7 +48,7 @@ endforeach()
 maggi_generate(headers ntrailer/ntrailer_N16.yaml --split-at 300)
 foreach(model sled.yaml sled_dependent.yaml ntrailer/ntrailer_N1.yaml ntrailer/ntrailer_N4.yaml
               sled_bodies.yaml cartesian_pendulum.yaml double_pendulum.yaml turntable_ball.yaml rolling_disk.yaml
-              diff_drive.yaml)
+              diff_drive.yaml chaplygin_ball.yaml)
   maggi_generate(headers ${model})
 endforeach()
 # A header specialized to a scene (no reactions, energy or residual code, d folded, three effects

@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "cartesian_pendulum.hpp"
+#include "chaplygin_ball.hpp"
 #include "diff_drive.hpp"
 #include "diff_drive_flat.hpp"
 #include "double_pendulum.hpp"
@@ -86,6 +87,7 @@ const std::vector<EmittedModel>& emitted_models() {
       MAGGI_TEST_MODEL(turntable_ball, "turntable_ball.yaml"),
       MAGGI_TEST_MODEL(rolling_disk, "rolling_disk.yaml"),
       MAGGI_TEST_MODEL(diff_drive, "diff_drive.yaml"),
+      MAGGI_TEST_MODEL(chaplygin_ball, "chaplygin_ball.yaml"),
   };
   return models;
 }

@@ -102,6 +102,7 @@ TEST_CASE("every emitted model agrees with the Routh-Voss multiplier formulation
         if (M.name == "sled_dependent") x[2] = d(-1.2, 1.2);  // away from its singular set
         if (M.name == "turntable_ball") x[3] = d(-1.2, 1.2);  // cos(b) = 0: the Euler angles' singular set
         if (M.name == "rolling_disk") x[3] = d(-1.2, 1.2);    // cos(theta) = 0: the disk flat, yaw = spin axis
+        if (M.name == "chaplygin_ball") x[3] = d(-1.2, 1.2);  // cos(theta) = 0: the Euler angles' singular set
         for (int b = 0; b < M.k; ++b) x[M.n + b] = d(-2, 2);
         for (auto& pi : p) pi *= d(0.7, 1.4);  // perturbed defaults keep masses and lengths positive
         for (auto& ui : u) ui = d(-3, 3);
