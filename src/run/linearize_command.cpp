@@ -171,8 +171,8 @@ int linearize_main(int argc, char** argv) {
              sweep->n, nb, res->seconds);
   if (res->critical.empty()) fmt::print("  critical  none: no real part changes sign in the range\n");
   for (const auto& cv : res->critical)
-    fmt::print("  critical  {} = {:.15g}: {} {} ({}; lambda there {})\n", sweep->name, cv.value,
-               cv.becomes_unstable ? "becomes unstable above" : "becomes stable above", fmt::format("(branch {})", cv.branch + 1),
+    fmt::print("  critical  {} = {:.15g}: {} (branch {}{}: {}; lambda there {})\n", sweep->name, cv.value,
+               cv.becomes_unstable ? "unstable above" : "stable above", cv.branch + 1, cv.pair ? " and its conjugate" : "",
                cv.how, complex_text(cv.lambda, std::abs(cv.lambda.imag()) > 0));
   if (!csv_path.empty()) {
     Columns c;
