@@ -13,6 +13,8 @@ mkdir -p "$out"
 gen=$root/build/maggi-gen
 timeout_s=${SYMPY_TIMEOUT:-300}
 [ $# -gt 0 ] || set -- 1 2 4 8 32
+/usr/bin/python3 -c "import sympy, numpy" 2>/dev/null ||
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq python3-sympy python3-numpy python3-scipy >/dev/null
 echo "machine load: $(uptime)"
 for N in "$@"; do
   scene=$out/ntrailer_N$N.yaml
