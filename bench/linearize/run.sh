@@ -23,12 +23,13 @@ for N in "$@"; do
   lin=$("$gen" linearize "$scene" | sed -n 's/^  time *\([0-9.]*\) ms.*/\1/p')
   states=$("$gen" linearize "$scene" | sed -n 's/^  state .*(\([0-9]*\) of \([0-9]*\)).*/\1 of \2/p')
   sweep=$("$gen" linearize "$scene" -q --sweep v=0.1:2:1000 | sed -n 's/^  sweep .*: \([0-9.]*\) s$/\1/p')
-  ops=$(grep -o 'rhs [0-9]* operations\|rhs: [0-9]*\|ops.*rhs[^,]*' "$(ls -t "${MAGGI_CACHE_DIR:-$HOME/.cache/maggi-gen}"/ntrailer_N$N-*/model.hpp | head -1)" 2>/dev/null | head -1 || true)
+  ops=$(sed -n 's|^// Operations after common-subexpression elimination: \(rhs [0-9]*\).*|\1 ops|p' \
+    "$(ls -t "${MAGGI_CACHE_DIR:-$HOME/.cache/maggi-gen}"/ntrailer_N$N-*/model.hpp | head -1)" 2>/dev/null | head -1 || true)
   sym="-"
   if [ "$N" -le 8 ]; then
     sym=$(timeout "$timeout_s" /usr/bin/python3 "$root/bench/linearize/sympy_linearize.py" "$N" 2>&1 | tail -1 || true)
     [ -n "$sym" ] || sym="did not finish in ${timeout_s} s"
   fi
-  echo "N = $N: reduced state $states; maggi-gen linearize + eigenvalues ${lin} ms, 1000-point sweep ${sweep} s; $ops; SymPy: $sym"
+  echo "N = $N: reduced state $states; maggi-gen linearize + eigenvalues ${lin} ms, 1000-point sweep ${sweep} s, $ops, SymPy: $sym"
 done
 echo "machine load: $(uptime)"

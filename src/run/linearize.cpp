@@ -1,13 +1,13 @@
 #include "run/linearize.hpp"
 
+#include <fmt/format.h>
+#include <ginac/ginac.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <numeric>
-
-#include <fmt/format.h>
-#include <ginac/ginac.h>
 
 #include "parse/detail/expr_parser.hpp"
 #include "parse/parse.hpp"
@@ -26,7 +26,9 @@ std::string join(const std::vector<std::string>& v) {
   return s;
 }
 
-bool finite(const MatrixXd& M) { return M.allFinite(); }
+bool finite(const MatrixXd& M) {
+  return M.allFinite();
+}
 
 }  // namespace
 
@@ -133,8 +135,8 @@ struct Linearizer::Impl {
       return MatrixXd(nx, 0);
     }
     const auto& k = m->kernels<double>();
-    const bool differenced = m->input_jacobian_kind.empty() ||
-                             m->input_jacobian_kind.find("difference") != std::string::npos;
+    const bool differenced =
+        m->input_jacobian_kind.empty() || m->input_jacobian_kind.find("difference") != std::string::npos;
     if (k.input_jacobian && !differenced) {
       Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> B(nx, nu);
       k.input_jacobian(P.t, P.x.data(), P.p.data(), P.u.data(), B.data());
@@ -183,7 +185,8 @@ struct Linearizer::Impl {
   // The model file's name and line of holonomic row k (for messages), else "holonomic row k".
   std::pair<std::string, SourceLoc> holonomic_row_name(int k) const {
     Diagnostics quiet;
-    if (auto spec = maggi::parse_model(model_path, quiet); spec && k < int(spec->holonomic_constraints.size())) {
+    if (auto spec = maggi::parse_model(model_path, quiet);
+        spec && k < int(spec->holonomic_constraints.size())) {
       const auto& h = spec->holonomic_constraints[std::size_t(k)];
       return {h.name.empty() ? fmt::format("'{}'", h.expr.text) : "'" + h.name + "'", h.expr.loc};
     }
@@ -228,12 +231,14 @@ struct Linearizer::Impl {
     std::vector<std::string> names;
     for (int i : idx) names.push_back(m->state_names[std::size_t(i)]);
     const auto [row, loc] = holonomic_row_name(worst);
-    diags.error(at, fmt::format("{}Newton on the holonomic constraints did not converge: row {}{} is off by "
-                                "{:.3g} (distance |f|/|df/dq|) solving for {}",
-                                context, row, loc.line ? fmt::format(" ({}:{})", loc.file, loc.line) : "", dist,
-                                join(names)),
-                "give a guess closer to the constraint manifold under operating_point: coordinates:, or name the "
-                "coordinates to solve for under solve: (the rows must be independent in them)");
+    diags.error(
+        at,
+        fmt::format("{}Newton on the holonomic constraints did not converge: row {}{} is off by "
+                    "{:.3g} (distance |f|/|df/dq|) solving for {}",
+                    context, row, loc.line ? fmt::format(" ({}:{})", loc.file, loc.line) : "", dist,
+                    join(names)),
+        "give a guess closer to the constraint manifold under operating_point: coordinates:, or name the "
+        "coordinates to solve for under solve: (the rows must be independent in them)");
     return false;
   }
 
@@ -306,19 +311,24 @@ struct Linearizer::Impl {
       for (int c : *cyclic_request) {
         const auto it = std::find(s.independent.begin(), s.independent.end(), c);
         if (it == s.independent.end()) {
-          diags.error(at, fmt::format("cyclic coordinate '{}' is fixed by a constraint row here", m->state_names[std::size_t(c)]),
+          diags.error(at,
+                      fmt::format("cyclic coordinate '{}' is fixed by a constraint row here",
+                                  m->state_names[std::size_t(c)]),
                       "list only independent coordinates under cyclic:");
           return false;
         }
         keep[std::size_t(it - s.independent.begin())] = false;
       }
       for (int c : *cyclic_request) {
-        const std::size_t j = std::size_t(std::find(s.independent.begin(), s.independent.end(), c) - s.independent.begin());
+        const std::size_t j =
+            std::size_t(std::find(s.independent.begin(), s.independent.end(), c) - s.independent.begin());
         if (column_max(j) > tol) {
-          diags.error(at, fmt::format("'{}' is listed as cyclic but the dynamics of the other states depend on it "
-                                      "(largest |d(rate)/d({})| = {:.3g})",
-                                      m->state_names[std::size_t(c)], m->state_names[std::size_t(c)], column_max(j)),
-                      "drop it from cyclic: (or omit cyclic: to detect them)");
+          diags.error(
+              at,
+              fmt::format("'{}' is listed as cyclic but the dynamics of the other states depend on it "
+                          "(largest |d(rate)/d({})| = {:.3g})",
+                          m->state_names[std::size_t(c)], m->state_names[std::size_t(c)], column_max(j)),
+              "drop it from cyclic: (or omit cyclic: to detect them)");
           return false;
         }
         s.cyclic.push_back(c);
@@ -345,12 +355,15 @@ struct Linearizer::Impl {
     for (int i = 0; i < nx && bad.size() < 4; ++i)
       for (int j = 0; j < nx && bad.size() < 4; ++j)
         if (!std::isfinite(J(i, j)))
-          bad.push_back(fmt::format("d({}')/d({}) = {}", m->state_names[std::size_t(i)], m->state_names[std::size_t(j)], J(i, j)));
+          bad.push_back(fmt::format("d({}')/d({}) = {}", m->state_names[std::size_t(i)],
+                                    m->state_names[std::size_t(j)], J(i, j)));
     const VectorXd f = rhs(P);
     for (int i = 0; i < nx && bad.size() < 6; ++i)
       if (!std::isfinite(f(i))) bad.push_back(fmt::format("{}' = {}", m->state_names[std::size_t(i)], f(i)));
-    diags.error(at, context + "the Jacobian is not finite at the operating point (" +
-                        (bad.empty() ? std::string("in the reduced rows") : join(bad)) + "): no eigenvalues reported",
+    diags.error(at,
+                context + "the Jacobian is not finite at the operating point (" +
+                    (bad.empty() ? std::string("in the reduced rows") : join(bad)) +
+                    "): no eigenvalues reported",
                 m->n_pivots ? "the point may lie on the formulation's singular set (" + join(m->pivot_names) +
                                   "): try formulation: null_space"
                             : "check the parameters (masses and inertias positive) and the point");
@@ -371,7 +384,7 @@ struct Linearizer::Impl {
     for (const auto& c : conditions) {
       const GiNaC::ex v = c.e.subs(sub).evalf();
       out.push_back(GiNaC::is_a<GiNaC::numeric>(v) ? GiNaC::ex_to<GiNaC::numeric>(v).to_double()
-                                                  : std::numeric_limits<double>::quiet_NaN());
+                                                   : std::numeric_limits<double>::quiet_NaN());
     }
     return out;
   }
@@ -381,7 +394,8 @@ struct Linearizer::Impl {
     const VectorXd f = rhs(P);
     const auto cv = condition_values(P);
     VectorXd r(Eigen::Index(st.kept.size() + cv.size()));
-    for (std::size_t i = 0; i < st.kept.size(); ++i) r(Eigen::Index(i)) = f(st.independent[std::size_t(st.kept[i])]);
+    for (std::size_t i = 0; i < st.kept.size(); ++i)
+      r(Eigen::Index(i)) = f(st.independent[std::size_t(st.kept[i])]);
     for (std::size_t i = 0; i < cv.size(); ++i) r(Eigen::Index(st.kept.size() + i)) = cv[i];
     return r;
   }
@@ -395,7 +409,8 @@ struct Linearizer::Impl {
 
   // Gauss-Newton with Levenberg damping in the free values on the steady residual; the holonomic
   // coordinates are re-solved at every evaluation.
-  bool solve_steady(OperatingPoint& P, Diagnostics& diags, int* iterations, const std::string& context) const {
+  bool solve_steady(OperatingPoint& P, Diagnostics& diags, int* iterations,
+                    const std::string& context) const {
     const int nf = int(free.size());
     const auto residual = [&](OperatingPoint& Q) -> VectorXd {
       Diagnostics quiet;
@@ -441,16 +456,18 @@ struct Linearizer::Impl {
     }
     std::vector<std::string> names;
     for (int i : free) names.push_back(m->state_names[std::size_t(i)]);
-    diags.error(at, fmt::format("{}the steady-motion solver found no steady motion in {} after {} iterations: "
-                                "largest residual {:.3g} (tolerance {:.3g})",
-                                context, join(names), it, r.allFinite() ? r.cwiseAbs().maxCoeff() : NAN,
-                                tolerance * scale),
+    diags.error(at,
+                fmt::format("{}the steady-motion solver found no steady motion in {} after {} iterations: "
+                            "largest residual {:.3g} (tolerance {:.3g})",
+                            context, join(names), it, r.allFinite() ? r.cwiseAbs().maxCoeff() : NAN,
+                            tolerance * scale),
                 "free: needs as many independent steady conditions as unknowns: add conditions: (e.g. a turn "
                 "radius) or fix more values, and give a guess near the motion");
     return false;
   }
 
-  bool check_steady(const OperatingPoint& P, LinearSystem& L, Diagnostics& diags, const std::string& context) const {
+  bool check_steady(const OperatingPoint& P, LinearSystem& L, Diagnostics& diags,
+                    const std::string& context) const {
     const VectorXd r = steady_residual(P);
     const double scale = steady_scale(P);
     L.steady_residual = r.size() ? r.cwiseAbs().maxCoeff() : 0;
@@ -460,15 +477,20 @@ struct Linearizer::Impl {
     for (Eigen::Index i = 0; i < r.size(); ++i)
       if (!(std::abs(r(i)) <= L.steady_tolerance)) {
         if (std::size_t(i) < st.kept.size())
-          parts.push_back(fmt::format("d({})/dt = {:.6g}", m->state_names[std::size_t(st.independent[std::size_t(st.kept[std::size_t(i)])])], r(i)));
+          parts.push_back(fmt::format(
+              "d({})/dt = {:.6g}",
+              m->state_names[std::size_t(st.independent[std::size_t(st.kept[std::size_t(i)])])], r(i)));
         else
-          parts.push_back(fmt::format("condition '{}' = {:.6g}", conditions[std::size_t(i) - st.kept.size()].text, r(i)));
+          parts.push_back(
+              fmt::format("condition '{}' = {:.6g}", conditions[std::size_t(i) - st.kept.size()].text, r(i)));
       }
-    diags.error(at, fmt::format("{}the operating point is not a steady motion: {} (residual {:.3g}, tolerance {:.3g} = "
-                                "{:g} x {:.3g})",
-                                context, join(parts), L.steady_residual, L.steady_tolerance, tolerance, scale),
-                "give a point where the non-cyclic states do not change, or list the unknown values under free: so "
-                "the steady-motion solver completes them");
+    diags.error(
+        at,
+        fmt::format("{}the operating point is not a steady motion: {} (residual {:.3g}, tolerance {:.3g} = "
+                    "{:g} x {:.3g})",
+                    context, join(parts), L.steady_residual, L.steady_tolerance, tolerance, scale),
+        "give a point where the non-cyclic states do not change, or list the unknown values under free: so "
+        "the steady-motion solver completes them");
     return false;
   }
 
@@ -478,14 +500,16 @@ struct Linearizer::Impl {
     const MatrixXd B = input_jacobian(P, &L.input_jacobian_source);
     if (!finite(J) || !rhs(P).allFinite()) return report_nonfinite(P, diags, context);
     if (!finite(B)) {
-      diags.error(at, context + "the input Jacobian d(xdot)/du is not finite at the operating point", "check the inputs");
+      diags.error(at, context + "the input Jacobian d(xdot)/du is not finite at the operating point",
+                  "check the inputs");
       return false;
     }
     const MatrixXd G = constraint_gradient(P);
     MatrixXd V;
     if (!finite(G) || !tangent_basis(G, st.dependent, st.independent, V, nullptr)) {
-      diags.error(at, context + "the constraint rows cannot be solved for the dependent states " +
-                          names_of(st.dependent) + " here",
+      diags.error(at,
+                  context + "the constraint rows cannot be solved for the dependent states " +
+                      names_of(st.dependent) + " here",
                   "the point is on a singular set of the constraints");
       return false;
     }
@@ -495,14 +519,17 @@ struct Linearizer::Impl {
     // the dropped coordinates must stay cyclic (a sweep may reach a point where they are not)
     const double tol = 1e-9 * std::max(1.0, Az.cwiseAbs().maxCoeff());
     for (int c : st.cyclic) {
-      const Eigen::Index j = Eigen::Index(std::find(st.independent.begin(), st.independent.end(), c) - st.independent.begin());
+      const Eigen::Index j =
+          Eigen::Index(std::find(st.independent.begin(), st.independent.end(), c) - st.independent.begin());
       for (int k : st.kept)
         if (std::abs(Az(k, j)) > tol) {
-          diags.error(at, fmt::format("{}the dynamics depend on the cyclic coordinate '{}' here (d({})'/d({}) = {:.3g})",
-                                      context, m->state_names[std::size_t(c)],
-                                      m->state_names[std::size_t(st.independent[std::size_t(k)])],
-                                      m->state_names[std::size_t(c)], Az(k, j)),
-                      "the motion is not a relative equilibrium in that coordinate; list it out of cyclic:");
+          diags.error(
+              at,
+              fmt::format("{}the dynamics depend on the cyclic coordinate '{}' here (d({})'/d({}) = {:.3g})",
+                          context, m->state_names[std::size_t(c)],
+                          m->state_names[std::size_t(st.independent[std::size_t(k)])],
+                          m->state_names[std::size_t(c)], Az(k, j)),
+              "the motion is not a relative equilibrium in that coordinate; list it out of cyclic:");
           return false;
         }
     }
@@ -546,7 +573,8 @@ struct Linearizer::Impl {
   }
 
   // Newton, steady solve, check and build at P (structure fixed unless choose is set).
-  bool at_point(OperatingPoint& P, LinearSystem& L, Diagnostics& diags, bool choose, const std::string& context) {
+  bool at_point(OperatingPoint& P, LinearSystem& L, Diagnostics& diags, bool choose,
+                const std::string& context) {
     std::vector<int> solved;
     if (!solve_holonomic(P, diags, &L.newton_iterations, &solved, context)) return false;
     L.solved.clear();
@@ -582,16 +610,21 @@ std::optional<Linearizer> Linearizer::make(const Scene& scene, const Problem& pb
     diags.error(I->at, "linearize needs constant inputs: the scene gives inputs as functions of t",
                 "give the inputs' values at the operating point under operating_point: inputs:");
   if (I->nh && (!m.f64.position_residuals || !m.f64.constraint_matrix))
-    diags.error(I->at, "the model's header has no position_residuals/constraint_matrix: the holonomic rows cannot be solved",
-                "generate the header with residuals (linearize asks for them; a --header must have them)");
+    diags.error(
+        I->at,
+        "the model's header has no position_residuals/constraint_matrix: the holonomic rows cannot be solved",
+        "generate the header with residuals (linearize asks for them; a --header must have them)");
   if (I->null_space && I->nc && (!m.f64.constraint_residuals || !m.f64.constraint_matrix))
-    diags.error(I->at, "the null-space header has no constraint_residuals/constraint_matrix: no tangent space",
+    diags.error(I->at,
+                "the null-space header has no constraint_residuals/constraint_matrix: no tangent space",
                 "generate the header with residuals");
   const auto coordinate = [&](const NamedValue& nv, const char* section) {
     const int i = m.index_of_state(nv.name);
     if (i < 0 || i >= m.n_coordinates) {
-      diags.error(nv.at, fmt::format("'{}' under {}: is not a coordinate of model {}", nv.name, section, m.name),
-                  "the coordinates are " + join(std::vector<std::string>(m.state_names.begin(), m.state_names.begin() + m.n_coordinates)));
+      diags.error(
+          nv.at, fmt::format("'{}' under {}: is not a coordinate of model {}", nv.name, section, m.name),
+          "the coordinates are " +
+              join(std::vector<std::string>(m.state_names.begin(), m.state_names.begin() + m.n_coordinates)));
       return -1;
     }
     return i;
@@ -601,13 +634,15 @@ std::optional<Linearizer> Linearizer::make(const Scene& scene, const Problem& pb
     const int i = m.index_of_state(nv.name);
     if (i < m.n_coordinates)
       diags.error(nv.at, fmt::format("'{}' under speeds: is not a speed of model {}", nv.name, m.name),
-                  "the speeds are " + join(std::vector<std::string>(m.state_names.begin() + m.n_coordinates, m.state_names.end())));
+                  "the speeds are " + join(std::vector<std::string>(m.state_names.begin() + m.n_coordinates,
+                                                                    m.state_names.end())));
   }
   for (const auto& nv : I->op.solve)
     if (const int i = coordinate(nv, "solve"); i >= 0) I->solve.push_back(i);
   if (!I->op.solve.empty() && int(I->op.solve.size()) != I->nh)
-    diags.error(I->op.solve.front().at, fmt::format("solve: names {} coordinates but the model has {} holonomic rows",
-                                                    I->op.solve.size(), I->nh),
+    diags.error(I->op.solve.front().at,
+                fmt::format("solve: names {} coordinates but the model has {} holonomic rows",
+                            I->op.solve.size(), I->nh),
                 "name one coordinate per holonomic row (or omit solve: to choose by pivoting)");
   for (const auto& nv : I->op.free) {
     const int i = m.index_of_state(nv.name);
@@ -615,7 +650,8 @@ std::optional<Linearizer> Linearizer::make(const Scene& scene, const Problem& pb
       diags.error(nv.at, fmt::format("'{}' under free: is not a state of model {}", nv.name, m.name),
                   "free: lists coordinates or speeds whose values the steady-motion solver completes");
     else if (std::find(I->solve.begin(), I->solve.end(), i) != I->solve.end())
-      diags.error(nv.at, fmt::format("'{}' is both solved by the holonomic rows and free", nv.name), "name it once");
+      diags.error(nv.at, fmt::format("'{}' is both solved by the holonomic rows and free", nv.name),
+                  "name it once");
     else
       I->free.push_back(i);
   }
@@ -654,7 +690,9 @@ std::optional<Linearizer> Linearizer::make(const Scene& scene, const Problem& pb
         SourceLoc loc = c.at;
         loc.col += e->offset;
         diags.error(loc, "bad condition: " + e->message,
-                    e->hint.empty() ? "conditions are expressions in the states, rates q', parameters and inputs" : e->hint);
+                    e->hint.empty()
+                        ? "conditions are expressions in the states, rates q', parameters and inputs"
+                        : e->hint);
       } else {
         I->conditions.push_back({std::get<GiNaC::ex>(r), c.text, c.at});
       }
@@ -701,7 +739,8 @@ std::vector<Mode> modes_of(const LinearSystem& sys) {
     md.vector = v;
     for (Eigen::Index i = 0; i < n; ++i)
       if (std::abs(v(i)) >= 0.1) md.dominant.emplace_back(sys.state_names[std::size_t(i)], std::abs(v(i)));
-    std::sort(md.dominant.begin(), md.dominant.end(), [](const auto& a, const auto& b) { return a.second > b.second; });
+    std::sort(md.dominant.begin(), md.dominant.end(),
+              [](const auto& a, const auto& b) { return a.second > b.second; });
     const double re = md.lambda.real();
     if (std::abs(md.lambda) <= zero) {
       md.kind = "zero";
@@ -712,26 +751,31 @@ std::vector<Mode> modes_of(const LinearSystem& sys) {
       md.omega_n = std::abs(md.lambda);
       md.omega_d = std::abs(md.lambda.imag());
       md.zeta = -re / md.omega_n;
-      md.kind = std::abs(re) <= zero ? "undamped oscillation" : re < 0 ? "damped oscillation" : "growing oscillation";
+      md.kind = std::abs(re) <= zero ? "undamped oscillation"
+                : re < 0             ? "damped oscillation"
+                                     : "growing oscillation";
       if (std::abs(re) > zero) md.time_constant = 1 / std::abs(re);
     }
     out.push_back(std::move(md));
   }
-  std::stable_sort(out.begin(), out.end(), [](const Mode& a, const Mode& b) { return a.lambda.real() > b.lambda.real(); });
+  std::stable_sort(out.begin(), out.end(),
+                   [](const Mode& a, const Mode& b) { return a.lambda.real() > b.lambda.real(); });
   return out;
 }
 
 // ---- second-order form ----------------------------------------------------------------------
 
-std::optional<SecondOrderForm> second_order_form(const LinearSystem& sys, const CompiledModel& m, std::string* why) {
+std::optional<SecondOrderForm> second_order_form(const LinearSystem& sys, const CompiledModel& m,
+                                                 std::string* why) {
   std::vector<Eigen::Index> qi, si;
   for (std::size_t i = 0; i < sys.states.size(); ++i)
     (sys.states[i] < m.n_coordinates ? qi : si).push_back(Eigen::Index(i));
   if (qi.size() != si.size()) {
     if (why)
-      *why = fmt::format("the reduced state has {} coordinates and {} speeds (a nonholonomic system has more speeds "
-                         "than coordinates): no second-order form",
-                         qi.size(), si.size());
+      *why = fmt::format(
+          "the reduced state has {} coordinates and {} speeds (a nonholonomic system has more speeds "
+          "than coordinates): no second-order form",
+          qi.size(), si.size());
     return std::nullopt;
   }
   const Eigen::Index n = Eigen::Index(qi.size());
@@ -747,7 +791,9 @@ std::optional<SecondOrderForm> second_order_form(const LinearSystem& sys, const 
   }
   Eigen::FullPivLU<MatrixXd> lu(Aqs);
   if (n > 0 && lu.rank() < n) {
-    if (why) *why = "the reduced coordinates' rates do not determine the reduced speeds (d(q_r')/d(w_r) is singular)";
+    if (why)
+      *why =
+          "the reduced coordinates' rates do not determine the reduced speeds (d(q_r')/d(w_r) is singular)";
     return std::nullopt;
   }
   // q' = Aqq q + Aqs w  =>  w = Aqs^-1 (q' - Aqq q); w' = Asq q + Ass w + Bs u, so
@@ -770,7 +816,8 @@ std::optional<SecondOrderForm> second_order_form(const LinearSystem& sys, const 
     MatrixXd H(n, n);
     {
       const auto T2 = [&](Eigen::Index i, Eigen::Index j, double a, double b) {
-        std::vector<long double> x(P.x.begin(), P.x.end()), p(P.p.begin(), P.p.end()), u(P.u.begin(), P.u.end());
+        std::vector<long double> x(P.x.begin(), P.x.end()), p(P.p.begin(), P.p.end()),
+            u(P.u.begin(), P.u.end());
         for (Eigen::Index r = 0; r < sys.basis.rows(); ++r)
           x[std::size_t(r)] += a * sys.basis(r, si[std::size_t(i)]) + b * sys.basis(r, si[std::size_t(j)]);
         if (k80.kinetic_energy) return k80.kinetic_energy((long double)P.t, x.data(), p.data(), u.data());
@@ -780,7 +827,8 @@ std::optional<SecondOrderForm> second_order_form(const LinearSystem& sys, const 
       for (Eigen::Index i = 0; i < n; ++i)
         for (Eigen::Index j = 0; j < n; ++j) {
           const double h = 1;
-          H(i, j) = double((T2(i, j, h, h) - T2(i, j, h, -h) - T2(i, j, -h, h) + T2(i, j, -h, -h)) / (4 * h * h));
+          H(i, j) =
+              double((T2(i, j, h, h) - T2(i, j, h, -h) - T2(i, j, -h, h) + T2(i, j, -h, -h)) / (4 * h * h));
         }
       f.M = Ai.transpose() * H * Ai;
       f.mass_from_kinetic_energy = true;
@@ -805,7 +853,8 @@ std::optional<SweepSpec> parse_sweep(const std::string& text, std::string* error
   }
   s.name = text.substr(0, eq);
   char* end = nullptr;
-  const std::string as = text.substr(eq + 1, c1 - eq - 1), bs = text.substr(c1 + 1, c2 - c1 - 1), ns = text.substr(c2 + 1);
+  const std::string as = text.substr(eq + 1, c1 - eq - 1), bs = text.substr(c1 + 1, c2 - c1 - 1),
+                    ns = text.substr(c2 + 1);
   s.a = std::strtod(as.c_str(), &end);
   bool ok = !as.empty() && *end == '\0';
   s.b = std::strtod(bs.c_str(), &end);
@@ -863,7 +912,8 @@ double charpoly_coefficient(const std::vector<cplx>& lam, std::size_t k) {
 
 // Brent's method (Brent 1973, zeroin) on a bracket [a, b] with f(a) f(b) <= 0, to |b - a| <=
 // 2 (4 eps |b| + xtol).
-template <class F> double brent(F f, double a, double b, double fa, double fb, double xtol) {
+template <class F>
+double brent(F f, double a, double b, double fa, double fb, double xtol) {
   double c = a, fc = fa, d = b - a, e = d;
   for (int it = 0; it < 200; ++it) {
     if ((fb > 0) == (fc > 0)) c = a, fc = fa, d = e = b - a;
@@ -883,8 +933,10 @@ template <class F> double brent(F f, double a, double b, double fa, double fb, d
       }
       if (p > 0) q = -q;
       p = std::abs(p);
-      if (2 * p < std::min(3 * mid * q - std::abs(tol * q), std::abs(e * q))) e = d, d = p / q;
-      else d = mid, e = d;
+      if (2 * p < std::min(3 * mid * q - std::abs(tol * q), std::abs(e * q)))
+        e = d, d = p / q;
+      else
+        d = mid, e = d;
     } else {
       d = mid, e = d;
     }
@@ -904,13 +956,16 @@ std::optional<SweepResult> Linearizer::sweep(const SweepSpec& spec, Diagnostics&
   if (!I.have_structure && !linearize(diags)) return std::nullopt;
   enum class What { parameter, input, state } what;
   int idx = m.index_of_parameter(spec.name);
-  if (idx >= 0) what = What::parameter;
-  else if ((idx = m.index_of_input(spec.name)) >= 0) what = What::input;
-  else if ((idx = m.index_of_state(spec.name)) >= 0) what = What::state;
+  if (idx >= 0)
+    what = What::parameter;
+  else if ((idx = m.index_of_input(spec.name)) >= 0)
+    what = What::input;
+  else if ((idx = m.index_of_state(spec.name)) >= 0)
+    what = What::state;
   else {
     diags.error(I.at, "--sweep " + spec.name + ": not a parameter, input or state of model " + m.name,
-                "parameters: " + join(m.parameter_names) + "; inputs: " + join(m.input_names) + "; states: " +
-                    join(m.state_names));
+                "parameters: " + join(m.parameter_names) + "; inputs: " + join(m.input_names) +
+                    "; states: " + join(m.state_names));
     return std::nullopt;
   }
   const bool speed = what == What::state && idx >= I.nq;
@@ -920,8 +975,10 @@ std::optional<SweepResult> Linearizer::sweep(const SweepSpec& spec, Diagnostics&
   // free values continue from the previous point
   const auto point_at = [&](double v, const OperatingPoint& from) {
     OperatingPoint P = I.free.empty() ? base : from;
-    if (what == What::parameter) P.p[std::size_t(idx)] = v;
-    else if (what == What::input) P.u[std::size_t(idx)] = v;
+    if (what == What::parameter)
+      P.p[std::size_t(idx)] = v;
+    else if (what == What::input)
+      P.u[std::size_t(idx)] = v;
     else if (speed && base.x[std::size_t(idx)] != 0 && I.free.empty()) {
       const double f = v / base.x[std::size_t(idx)];
       for (int j = I.nq; j < I.nx; ++j) P.x[std::size_t(j)] = base.x[std::size_t(j)] * f;
@@ -943,9 +1000,12 @@ std::optional<SweepResult> Linearizer::sweep(const SweepSpec& spec, Diagnostics&
     from = L.point;
     std::vector<cplx> lam = eigenvalues(L.A);
     if (k == 0)
-      std::sort(lam.begin(), lam.end(), [](cplx a, cplx b) { return a.real() != b.real() ? a.real() > b.real() : a.imag() > b.imag(); });
+      std::sort(lam.begin(), lam.end(), [](cplx a, cplx b) {
+        return a.real() != b.real() ? a.real() > b.real() : a.imag() > b.imag();
+      });
     else
-      lam = continue_branches(lam, res.branches.back(), k >= 2 ? &res.branches[res.branches.size() - 2] : nullptr);
+      lam = continue_branches(lam, res.branches.back(),
+                              k >= 2 ? &res.branches[res.branches.size() - 2] : nullptr);
     res.values.push_back(v);
     res.branches.push_back(std::move(lam));
   }
@@ -957,7 +1017,9 @@ std::optional<SweepResult> Linearizer::sweep(const SweepSpec& spec, Diagnostics&
     for (const cplx& z : l) s = std::max(s, std::abs(z));
     return s;
   };
-  const auto unstable = [&](const std::vector<cplx>& l, std::size_t b) { return l[b].real() > 1e-6 * scale_of(l); };
+  const auto unstable = [&](const std::vector<cplx>& l, std::size_t b) {
+    return l[b].real() > 1e-6 * scale_of(l);
+  };
   for (std::size_t b = 0; b < nb; ++b)
     for (std::size_t k = 0; k + 1 < res.values.size(); ++k) {
       const auto& l0 = res.branches[k];
@@ -999,11 +1061,18 @@ std::optional<SweepResult> Linearizer::sweep(const SweepSpec& spec, Diagnostics&
       if (fa == 0 || fb == 0) {  // the boundary is a grid point (e.g. s = 0: A = 0 there)
         cv.value = fa == 0 ? va : vb;
         cv.how = oscillatory ? "Re(lambda) = 0 of a complex pair (Hopf), at a sweep point"
-                             : fmt::format("a real eigenvalue through 0 (z^{} coefficient of the characteristic polynomial = 0), at a sweep point", zeros);
+                             : fmt::format(
+                                   "a real eigenvalue through 0 (z^{} coefficient of the characteristic "
+                                   "polynomial = 0), at a sweep point",
+                                   zeros);
       } else if (std::isfinite(fa) && std::isfinite(fb) && (fa > 0) != (fb > 0)) {
         cv.value = brent(phi, va, vb, fa, fb, xtol);
-        cv.how = oscillatory ? "Re(lambda) = 0 of a complex pair (Hopf)"
-                             : fmt::format("a real eigenvalue through 0 (z^{} coefficient of the characteristic polynomial = 0)", zeros);
+        cv.how =
+            oscillatory
+                ? "Re(lambda) = 0 of a complex pair (Hopf)"
+                : fmt::format(
+                      "a real eigenvalue through 0 (z^{} coefficient of the characteristic polynomial = 0)",
+                      zeros);
       } else {
         // even multiplicity: bisect on the branch being unstable
         double lo = va, hi = vb;
@@ -1026,7 +1095,8 @@ std::optional<SweepResult> Linearizer::sweep(const SweepSpec& spec, Diagnostics&
         cv.lambda = lam.front();
         const cplx guess = 0.5 * (la + lb);
         for (const cplx& z : lam)
-          if (std::abs(z) < std::abs(cv.lambda) || (oscillatory && std::abs(z - guess) < std::abs(cv.lambda - guess)))
+          if (std::abs(z) < std::abs(cv.lambda) ||
+              (oscillatory && std::abs(z - guess) < std::abs(cv.lambda - guess)))
             cv.lambda = z;
       }
       const bool dup = std::any_of(res.critical.begin(), res.critical.end(), [&](const CriticalValue& o) {
@@ -1034,7 +1104,8 @@ std::optional<SweepResult> Linearizer::sweep(const SweepSpec& spec, Diagnostics&
       });
       if (!dup) res.critical.push_back(cv);
     }
-  std::sort(res.critical.begin(), res.critical.end(), [](const auto& a, const auto& b) { return a.value < b.value; });
+  std::sort(res.critical.begin(), res.critical.end(),
+            [](const auto& a, const auto& b) { return a.value < b.value; });
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   return res;
 }

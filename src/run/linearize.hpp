@@ -7,13 +7,12 @@
 // x = the compiled model's state (formulation_kind: maggi [q, w], hadamard [q, independent q'],
 // null_space [q, q']); everything is in the model's own names.
 #pragma once
+#include <Eigen/Dense>
 #include <complex>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Dense>
 
 #include "diag/diagnostics.hpp"
 #include "run/compiled_model.hpp"
@@ -29,8 +28,8 @@ struct OperatingPoint {
 
 // What was done to reach and to reduce the point.
 struct LinearSystem {
-  OperatingPoint point;                 // completed and steady
-  std::vector<int> states;              // reduced state -> index into the model's state
+  OperatingPoint point;                  // completed and steady
+  std::vector<int> states;               // reduced state -> index into the model's state
   std::vector<std::string> state_names;  // the model's names of the reduced state
   std::vector<std::string> input_names;
   Eigen::MatrixXd A, B;                 // (n_r x n_r), (n_r x n_inputs)
@@ -40,23 +39,23 @@ struct LinearSystem {
   std::vector<std::string> eliminated;  // dependent states the constraint rows fix (tangent space)
   std::vector<std::string> solved;      // coordinates solved by Newton on the holonomic rows
   int newton_iterations = 0;
-  int steady_iterations = 0;            // Gauss-Newton iterations of the steady-motion solver
-  std::vector<std::string> free;        // values the steady-motion solver completed
-  double steady_residual = 0;           // max |d/dt| over the reduced states (and conditions)
-  double steady_tolerance = 0;          // what it was checked against (tolerance * scale)
+  int steady_iterations = 0;                           // Gauss-Newton iterations of the steady-motion solver
+  std::vector<std::string> free;                       // values the steady-motion solver completed
+  double steady_residual = 0;                          // max |d/dt| over the reduced states (and conditions)
+  double steady_tolerance = 0;                         // what it was checked against (tolerance * scale)
   std::string jacobian_source, input_jacobian_source;  // how A and B were formed
-  double invariance_defect = 0;         // |rows of J V off the tangent space| / |J V| (0 at an equilibrium)
+  double invariance_defect = 0;  // |rows of J V off the tangent space| / |J V| (0 at an equilibrium)
 };
 
 // One eigenvalue (of a conjugate pair, the one with Im > 0) and what kind of motion it is.
 struct Mode {
   std::complex<double> lambda;
-  bool pair = false;              // lambda and its conjugate
-  std::string kind;               // "zero", "stable real", "unstable real", "damped oscillation",
-                                  // "undamped oscillation", "growing oscillation"
-  double time_constant = 0;       // real: 1/|Re|
+  bool pair = false;                          // lambda and its conjugate
+  std::string kind;                           // "zero", "stable real", "unstable real", "damped oscillation",
+                                              // "undamped oscillation", "growing oscillation"
+  double time_constant = 0;                   // real: 1/|Re|
   double omega_n = 0, omega_d = 0, zeta = 0;  // complex: |lambda|, |Im|, -Re/|lambda|
-  Eigen::VectorXcd vector;        // in the reduced state, scaled so its largest entry is 1
+  Eigen::VectorXcd vector;                    // in the reduced state, scaled so its largest entry is 1
   std::vector<std::pair<std::string, double>> dominant;  // reduced states with |v_i| >= 0.1
 };
 
@@ -82,17 +81,17 @@ struct SweepSpec {
 std::optional<SweepSpec> parse_sweep(const std::string& text, std::string* error);  // NAME=a:b:n
 
 struct CriticalValue {
-  double value = 0;          // of the swept quantity, located to 1e-12 relative
-  int branch = 0;            // 0-based branch index (a conjugate pair: the first of the two)
+  double value = 0;  // of the swept quantity, located to 1e-12 relative
+  int branch = 0;    // 0-based branch index (a conjugate pair: the first of the two)
   bool pair = false;
-  std::string how;           // "Re(lambda) = 0 (oscillatory)" or "real eigenvalue through 0 (det)"
+  std::string how;                // "Re(lambda) = 0 (oscillatory)" or "real eigenvalue through 0 (det)"
   bool becomes_unstable = false;  // along increasing values
   std::complex<double> lambda;    // the branch's eigenvalue there
 };
 
 struct SweepResult {
-  std::vector<double> values;                                // n points a..b
-  std::vector<std::vector<std::complex<double>>> branches;   // [point][branch], sorted continuously
+  std::vector<double> values;                               // n points a..b
+  std::vector<std::vector<std::complex<double>>> branches;  // [point][branch], sorted continuously
   std::vector<CriticalValue> critical;
   double seconds = 0;  // the whole sweep (linearization, eigenvalues, sorting, root finding)
 };

@@ -1,10 +1,10 @@
 // maggi-gen linearize SCENE.yaml [--sweep NAME=a:b:n] [-o sweep.csv] [--plot sweep.svg] [--second-order]
+#include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
 #include <iostream>
-
-#include <CLI/CLI.hpp>
-#include <fmt/format.h>
 
 #include "run/commands.hpp"
 #include "run/linearize.hpp"
@@ -15,7 +15,9 @@ namespace maggi::run {
 
 namespace {
 
-std::string num(double v) { return std::abs(v) < 5e-16 ? "0" : fmt::format("{:.6g}", v); }
+std::string num(double v) {
+  return std::abs(v) < 5e-16 ? "0" : fmt::format("{:.6g}", v);
+}
 
 // parts below 1e-13 |lambda| are rounding (printed as 0)
 std::string complex_text(std::complex<double> l, bool pair) {
@@ -41,39 +43,46 @@ void print_matrix(const char* name, const Eigen::MatrixXd& M, const std::vector<
 }
 
 void print_modes(const std::vector<Mode>& modes) {
-  fmt::print("  modes (eigenvalues of A, most unstable first; dominant: |component| of the eigenvector scaled to "
-             "its largest, in the reduced state's units)\n");
+  fmt::print(
+      "  modes (eigenvalues of A, most unstable first; dominant: |component| of the eigenvector scaled to "
+      "its largest, in the reduced state's units)\n");
   int k = 0;
   for (const Mode& md : modes) {
     std::string what;
-    if (md.kind == "zero") what = "zero: neutral (a conserved quantity or a family of steady motions)";
+    if (md.kind == "zero")
+      what = "zero: neutral (a conserved quantity or a family of steady motions)";
     else if (!md.pair)
-      what = fmt::format("{}: time constant {} ({} {})", md.kind, num(md.time_constant),
-                         md.lambda.real() < 0 ? "decay rate" : "growth rate", num(std::abs(md.lambda.real())));
+      what =
+          fmt::format("{}: time constant {} ({} {})", md.kind, num(md.time_constant),
+                      md.lambda.real() < 0 ? "decay rate" : "growth rate", num(std::abs(md.lambda.real())));
     else
-      what = fmt::format("{}: frequency {} rad/s ({} Hz), natural {} rad/s, damping ratio {}{}", md.kind,
-                         num(md.omega_d), num(md.omega_d / (2 * M_PI)), num(md.omega_n), num(md.zeta),
-                         md.time_constant > 0 ? fmt::format(", time constant {}", num(md.time_constant)) : "");
+      what =
+          fmt::format("{}: frequency {} rad/s ({} Hz), natural {} rad/s, damping ratio {}{}", md.kind,
+                      num(md.omega_d), num(md.omega_d / (2 * M_PI)), num(md.omega_n), num(md.zeta),
+                      md.time_constant > 0 ? fmt::format(", time constant {}", num(md.time_constant)) : "");
     std::string dom;
     for (const auto& [n, a] : md.dominant) dom += fmt::format("{}{} {:.2g}", dom.empty() ? "" : ", ", n, a);
-    fmt::print("    {:>2}  lambda = {:<26} {}\n        dominant: {}\n", ++k, complex_text(md.lambda, md.pair), what, dom);
+    fmt::print("    {:>2}  lambda = {:<26} {}\n        dominant: {}\n", ++k, complex_text(md.lambda, md.pair),
+               what, dom);
   }
 }
 
 }  // namespace
 
 int linearize_main(int argc, char** argv) {
-  CLI::App app{"Linearize a scene's model about a steady motion (the scene's operating_point:): the minimal "
-               "linear system on the constraint manifold, its modes, and sweeps of a parameter",
-               argc > 0 ? argv[0] : "linearize"};
+  CLI::App app{
+      "Linearize a scene's model about a steady motion (the scene's operating_point:): the minimal "
+      "linear system on the constraint manifold, its modes, and sweeps of a parameter",
+      argc > 0 ? argv[0] : "linearize"};
   SessionRequest req;
   req.purpose = ScenePurpose::linearize;
   std::string sweep_text, csv_path, plot_path;
   bool second = false, quiet = false;
   app.add_option("scene", req.scene_path, "scene file (YAML) with an operating_point: section")->required();
-  app.add_option("--sweep", sweep_text,
-                 "NAME=a:b:n: n values of a parameter, input or state from a to b (a speed scales all speeds of "
-                 "the point together; free: values are re-solved at each)");
+  app.add_option(
+      "--sweep", sweep_text,
+      "NAME=a:b:n: n values of a parameter, input or state from a to b (a speed scales all speeds of "
+      "the point together; free: values are re-solved at each)");
   app.add_option("-o,--output", csv_path, "write the sweep as CSV (NAME, re_k, im_k per branch)");
   app.add_option("--plot", plot_path, "write an SVG plot of the sweep's real and imaginary parts");
   app.add_flag("--second-order", second, "also print M q'' + C q' + K q = F u in the reduced coordinates");
@@ -117,30 +126,37 @@ int linearize_main(int argc, char** argv) {
   }
   const auto modes = modes_of(*sys);
   if (!quiet) {
-    fmt::print("linearize {} (model {}, {} formulation, {} states)\n", sc.path, m.name, m.formulation_kind, m.n_state);
+    fmt::print("linearize {} (model {}, {} formulation, {} states)\n", sc.path, m.name, m.formulation_kind,
+               m.n_state);
     fmt::print("  model     {} {} ({:.2f} s)\n", session->build.cache_hit ? "cached" : "compiled",
                session->build.directory, session->build.seconds);
     std::string pt;
     for (int i = 0; i < m.n_state; ++i)
-      pt += fmt::format("{}{} = {:.12g}", i ? ", " : "", m.state_names[std::size_t(i)], sys->point.x[std::size_t(i)]);
+      pt += fmt::format("{}{} = {:.12g}", i ? ", " : "", m.state_names[std::size_t(i)],
+                        sys->point.x[std::size_t(i)]);
     fmt::print("  point     {}\n", pt);
     if (!sys->solved.empty())
-      fmt::print("  holonomic {} solved by Newton on f(q) = 0 ({} iterations)\n", fmt::join(sys->solved, ", "),
-                 sys->newton_iterations);
+      fmt::print("  holonomic {} solved by Newton on f(q) = 0 ({} iterations)\n",
+                 fmt::join(sys->solved, ", "), sys->newton_iterations);
     if (!sys->free.empty())
-      fmt::print("  completed {} by the steady-motion solver ({} Gauss-Newton iterations)\n", fmt::join(sys->free, ", "),
-                 sys->steady_iterations);
+      fmt::print("  completed {} by the steady-motion solver ({} Gauss-Newton iterations)\n",
+                 fmt::join(sys->free, ", "), sys->steady_iterations);
     fmt::print("  steady    max |d/dt| of the reduced states{} = {:.3g} (tolerance {:.3g})\n",
                sc.operating_point && !sc.operating_point->conditions.empty() ? " and the conditions" : "",
                sys->steady_residual, sys->steady_tolerance);
-    fmt::print("  cyclic    {} ({})\n", sys->cyclic.empty() ? "none" : fmt::format("{}", fmt::join(sys->cyclic, ", ")),
-               sys->cyclic_detected ? "detected: their columns of A vanish; dropped" : "as the scene lists them; dropped");
+    fmt::print("  cyclic    {} ({})\n",
+               sys->cyclic.empty() ? "none" : fmt::format("{}", fmt::join(sys->cyclic, ", ")),
+               sys->cyclic_detected ? "detected: their columns of A vanish; dropped"
+                                    : "as the scene lists them; dropped");
     if (!sys->eliminated.empty())
-      fmt::print("  tangent   {} eliminated: the constraint rows fix them (basis of the tangent space in the other states)\n",
-                 fmt::join(sys->eliminated, ", "));
+      fmt::print(
+          "  tangent   {} eliminated: the constraint rows fix them (basis of the tangent space in the other "
+          "states)\n",
+          fmt::join(sys->eliminated, ", "));
     fmt::print("  A from    {}\n", sys->jacobian_source);
     fmt::print("  B from    {}\n", sys->input_jacobian_source);
-    fmt::print("  state     {} ({} of {})\n", fmt::join(sys->state_names, ", "), sys->state_names.size(), m.n_state);
+    fmt::print("  state     {} ({} of {})\n", fmt::join(sys->state_names, ", "), sys->state_names.size(),
+               m.n_state);
     print_matrix("A", sys->A, sys->state_names, sys->state_names);
     print_matrix("B", sys->B, sys->state_names, sys->input_names);
   }
@@ -148,7 +164,8 @@ int linearize_main(int argc, char** argv) {
   if (second) {
     std::string why;
     if (auto f = second_order_form(*sys, m, &why)) {
-      fmt::print("  second-order form M q'' + C q' + K q = F u in ({}), M {}\n", fmt::join(f->coordinates, ", "),
+      fmt::print("  second-order form M q'' + C q' + K q = F u in ({}), M {}\n",
+                 fmt::join(f->coordinates, ", "),
                  f->mass_from_kinetic_energy ? "the Hessian of T" : "= I (no kinetic_energy in the header)");
       print_matrix("M", f->M, f->coordinates, f->coordinates);
       print_matrix("C", f->C, f->coordinates, f->coordinates);
@@ -167,13 +184,14 @@ int linearize_main(int argc, char** argv) {
     return kBadInput;
   }
   const std::size_t nb = res->branches.front().size();
-  fmt::print("  sweep     {} = {:g} .. {:g}, {} points, {} branches: {:.3f} s\n", sweep->name, sweep->a, sweep->b,
-             sweep->n, nb, res->seconds);
+  fmt::print("  sweep     {} = {:g} .. {:g}, {} points, {} branches: {:.3f} s\n", sweep->name, sweep->a,
+             sweep->b, sweep->n, nb, res->seconds);
   if (res->critical.empty()) fmt::print("  critical  none: no real part changes sign in the range\n");
   for (const auto& cv : res->critical)
     fmt::print("  critical  {} = {:.15g}: {} (branch {}{}: {}; lambda there {})\n", sweep->name, cv.value,
-               cv.becomes_unstable ? "unstable above" : "stable above", cv.branch + 1, cv.pair ? " and its conjugate" : "",
-               cv.how, complex_text(cv.lambda, std::abs(cv.lambda.imag()) > 0));
+               cv.becomes_unstable ? "unstable above" : "stable above", cv.branch + 1,
+               cv.pair ? " and its conjugate" : "", cv.how,
+               complex_text(cv.lambda, std::abs(cv.lambda.imag()) > 0));
   if (!csv_path.empty()) {
     Columns c;
     c.names.push_back(sweep->name);
@@ -201,7 +219,8 @@ int linearize_main(int argc, char** argv) {
     }
     std::vector<double> marks;
     for (const auto& cv : res->critical) marks.push_back(cv.value);
-    if (!write_panels_plot(plot_path, {re, im}, marks, fmt::format("{}: eigenvalues vs {}", m.name, sweep->name), sweep->name)) {
+    if (!write_panels_plot(plot_path, {re, im}, marks,
+                           fmt::format("{}: eigenvalues vs {}", m.name, sweep->name), sweep->name)) {
       std::cerr << plot_path << ": error: cannot write the plot\n";
       return kBadInput;
     }

@@ -1,16 +1,15 @@
 // maggi-gen linearize (issue 12): every expected eigenvalue is a closed form derived here, in the
 // comments, from the mechanics (not from the tool's code).
-#include <catch2/catch.hpp>
+#include <fmt/format.h>
 
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <complex>
 #include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
-
-#include <fmt/format.h>
 
 #include "run/commands.hpp"
 #include "run/linearize.hpp"
@@ -80,7 +79,8 @@ std::vector<cplx> eig(const Eigen::MatrixXd& A) {
   Eigen::EigenSolver<Eigen::MatrixXd> es(A, false);
   std::vector<cplx> v(es.eigenvalues().data(), es.eigenvalues().data() + A.rows());
   std::sort(v.begin(), v.end(), [](cplx a, cplx b) {
-    return std::abs(a.imag()) != std::abs(b.imag()) ? std::abs(a.imag()) < std::abs(b.imag()) : a.real() < b.real();
+    return std::abs(a.imag()) != std::abs(b.imag()) ? std::abs(a.imag()) < std::abs(b.imag())
+                                                    : a.real() < b.real();
   });
   return v;
 }
@@ -95,7 +95,8 @@ void require_spectrum(const std::vector<cplx>& got, std::vector<cplx> want, doub
     for (std::size_t i = 0; i < got.size(); ++i)
       if (!used[i] && std::abs(got[i] - w) < bd) bd = std::abs(got[i] - w), best = i;
     used[best] = true;
-    INFO("expected " << w << ", nearest computed " << got[best] << ", |difference| " << bd << " > " << tol * scale);
+    INFO("expected " << w << ", nearest computed " << got[best] << ", |difference| " << bd << " > "
+                     << tol * scale);
     CHECK(bd <= tol * scale);
   }
 }
@@ -172,8 +173,9 @@ TEST_CASE("Cartesian pendulum: one mode sqrt(g/l), constrained direction removed
     require_spectrum(eig(L.A), {{0, -std::sqrt(g / l)}, {0, std::sqrt(g / l)}}, 1e-11, std::sqrt(g / l));
   }
   // Newton cannot solve for x at x = 0 (df/dx = 2x = 0): the error names the model's row
-  const auto bad = write_scene("cartesian_pendulum_bad", "models/cartesian_pendulum.yaml",
-                               "operating_point:\n  coordinates: {x: 0, y: -0.5}\n  speeds: {v: 0}\n  solve: [x]\n");
+  const auto bad =
+      write_scene("cartesian_pendulum_bad", "models/cartesian_pendulum.yaml",
+                  "operating_point:\n  coordinates: {x: 0, y: -0.5}\n  speeds: {v: 0}\n  solve: [x]\n");
   const std::string err = linearize_errors(setup(bad, "models/cartesian_pendulum.yaml", "maggi"));
   CHECK_THAT(err, Catch::Contains("Newton on the holonomic constraints did not converge: row 'string'"));
   CHECK_THAT(err, Catch::Contains("cartesian_pendulum_bad.yaml:2:"));
@@ -188,11 +190,14 @@ TEST_CASE("Cartesian pendulum: one mode sqrt(g/l), constrained direction removed
 // theta'' = lambda^2 theta with lambda^2 = (m g r - (C + m r^2) C Omega^2 / A) / (A + m r^2), and
 // upright rolling is stable for Omega^2 > m g r A / (C (C + m r^2)) (g / (3 r) for the uniform
 // disk; e.g. Bloch, "Nonholonomic Mechanics and Control", Sec. 1.4).
-TEST_CASE("rolling disk: upright stability threshold on the spin rate, both sides, steady turns", "[linearize]") {
+TEST_CASE("rolling disk: upright stability threshold on the spin rate, both sides, steady turns",
+          "[linearize]") {
   const double m = 1.0, r = 0.5, g = 9.81, A = m * r * r / 4, C = m * r * r / 2;
   const double omega_c = std::sqrt(m * g * r * A / (C * (C + m * r * r)));
-  const auto lambda2 = [&](double W) { return (m * g * r - (C + m * r * r) * C * W * W / A) / (A + m * r * r); };
-  const std::string scene = source_path("models/scenes/rolling_disk_upright.yaml");
+  const auto lambda2 = [&](double W) {
+    return (m * g * r - (C + m * r * r) * C * W * W / A) / (A + m * r * r);
+  };
+  const std::string scene = source_path("models/scenes/linearize/rolling_disk_upright.yaml");
   auto s = setup(scene, "models/rolling_disk.yaml");
   {
     const LinearSystem L = linearized(s);
@@ -210,9 +215,13 @@ TEST_CASE("rolling disk: upright stability threshold on the spin rate, both side
     // symbolic Jacobian; the double zero is not defective here: 1e-10 of the largest |lambda|
     require_spectrum(eig(L.A), {0, 0, root, -root}, 1e-10, std::max(1.0, std::abs(root)));
     const auto modes = modes_of(L);
-    if (l2 > 0) CHECK(modes.front().kind == "unstable real");  // most unstable first
-    else CHECK(std::any_of(modes.begin(), modes.end(), [](const Mode& md) { return md.kind == "undamped oscillation"; }));
-    CHECK(std::none_of(modes.begin() + (l2 > 0), modes.end(), [](const Mode& md) { return md.lambda.real() > 1e-9; }));
+    if (l2 > 0)
+      CHECK(modes.front().kind == "unstable real");  // most unstable first
+    else
+      CHECK(std::any_of(modes.begin(), modes.end(),
+                        [](const Mode& md) { return md.kind == "undamped oscillation"; }));
+    CHECK(std::none_of(modes.begin() + (l2 > 0), modes.end(),
+                       [](const Mode& md) { return md.lambda.real() > 1e-9; }));
   }
   // the threshold from a sweep, by root finding (1e-12 relative in the spin)
   maggi::Diagnostics d;
@@ -261,8 +270,9 @@ TEST_CASE("rolling disk: upright stability threshold on the spin rate, both side
   const auto lean = write_scene("disk_not_steady", "models/rolling_disk.yaml",
                                 "operating_point:\n  coordinates: {theta: 0.2}\n  speeds: {spin_rate: 5}\n");
   const std::string err = linearize_errors(setup(lean, "models/rolling_disk.yaml"));
-  CHECK_THAT(err, Catch::Contains("disk_not_steady.yaml:2:1: error: the operating point is not a steady motion: "
-                                  "d(lean_rate)/dt = "));
+  CHECK_THAT(err,
+             Catch::Contains("disk_not_steady.yaml:2:1: error: the operating point is not a steady motion: "
+                             "d(lean_rate)/dt = "));
   CHECK_THAT(err, Catch::Contains("hint: "));
 }
 
@@ -304,7 +314,8 @@ TEST_CASE("Chaplygin ball: spin about the largest and smallest axes stable, the 
     double A, B, C;
     bool unstable;
   };
-  for (const Case c : {Case{0.06, 0.08, 0.10, false}, Case{0.08, 0.10, 0.06, false}, Case{0.06, 0.10, 0.08, true}}) {
+  for (const Case c :
+       {Case{0.06, 0.08, 0.10, false}, Case{0.08, 0.10, 0.06, false}, Case{0.06, 0.10, 0.08, true}}) {
     INFO("A B C = " << c.A << " " << c.B << " " << c.C);
     const auto sc = write_scene("ball", "models/chaplygin_ball.yaml",
                                 fmt::format("parameters: {{m: {}, r: {}, A: {}, B: {}, C: {}}}\n"
@@ -331,12 +342,15 @@ TEST_CASE("linearization is independent of the formulation", "[linearize]") {
   SECTION("sleigh: maggi, hadamard (sled_dependent), null space") {
     // heading 0.3, moving along the blade: y' = tan(phi) x' keeps the constraint
     const double yd = 1.2 * std::tan(0.3);
-    const std::string exact = "operating_point:\n  coordinates: {x: 0, y: 0, phi: 0.3}\n"
-                              "  velocities: {\"x'\": 1.2, \"y'\": " + fmt::format("{:.17g}", yd) +
-                              ", \"phi'\": 0}\n  cyclic: [x, y]\n";
+    const std::string exact =
+        "operating_point:\n  coordinates: {x: 0, y: 0, phi: 0.3}\n"
+        "  velocities: {\"x'\": 1.2, \"y'\": " +
+        fmt::format("{:.17g}", yd) + ", \"phi'\": 0}\n  cyclic: [x, y]\n";
     std::vector<std::vector<cplx>> spectra;
-    for (const auto& [model, formulation] : std::vector<std::pair<std::string, std::string>>{
-             {"models/sled.yaml", "maggi"}, {"models/sled_dependent.yaml", "maggi"}, {"models/sled.yaml", "null_space"}}) {
+    for (const auto& [model, formulation] :
+         std::vector<std::pair<std::string, std::string>>{{"models/sled.yaml", "maggi"},
+                                                          {"models/sled_dependent.yaml", "maggi"},
+                                                          {"models/sled.yaml", "null_space"}}) {
       INFO(model << " " << formulation);
       const auto sc = write_scene("sled_formulation", model, exact);
       const LinearSystem L = linearized(setup(sc, model, formulation));
@@ -346,9 +360,10 @@ TEST_CASE("linearization is independent of the formulation", "[linearize]") {
     for (std::size_t k = 1; k < spectra.size(); ++k) require_spectrum(spectra[k], spectra[0], 1e-10, 1.0);
   }
   SECTION("rolling disk upright: maggi vs null space") {
-    const auto sc = write_scene("disk_formulation", "models/rolling_disk.yaml",
-                                "operating_point:\n  coordinates: {theta: 0}\n"
-                                "  velocities: {\"psi'\": 0, \"theta'\": 0, \"phi'\": 7}\n  cyclic: [x, y, phi]\n");
+    const auto sc =
+        write_scene("disk_formulation", "models/rolling_disk.yaml",
+                    "operating_point:\n  coordinates: {theta: 0}\n"
+                    "  velocities: {\"psi'\": 0, \"theta'\": 0, \"phi'\": 7}\n  cyclic: [x, y, phi]\n");
     const LinearSystem a = linearized(setup(sc, "models/rolling_disk.yaml", "maggi"));
     const LinearSystem b = linearized(setup(sc, "models/rolling_disk.yaml", "null_space"));
     REQUIRE(a.A.rows() == 5);
@@ -376,8 +391,8 @@ TEST_CASE("linearize refuses a Jacobian with NaN, and the command writes the swe
 
   const fs::path csv = scene_dir() / "disk.csv", svg = scene_dir() / "disk.svg";
   fs::remove(csv), fs::remove(svg);
-  CHECK(run({"linearize", source_path("models/scenes/rolling_disk_upright.yaml"), "--sweep", "spin_rate=1:4:31",
-             "-o", csv.string(), "--plot", svg.string(), "-q"}) == 0);
+  CHECK(run({"linearize", source_path("models/scenes/linearize/rolling_disk_upright.yaml"), "--sweep",
+             "spin_rate=1:4:31", "-o", csv.string(), "--plot", svg.string(), "-q"}) == 0);
   std::ifstream in(csv);
   std::string header;
   std::getline(in, header);
@@ -389,6 +404,16 @@ TEST_CASE("linearize refuses a Jacobian with NaN, and the command writes the swe
   std::string first;
   std::getline(sv, first);
   CHECK(first.rfind("<svg", 0) == 0);
-  CHECK(run({"linearize", source_path("models/scenes/rolling_disk_upright.yaml"), "--sweep", "spin_rate=1:4"}) == 2);
-  CHECK(run({"linearize", source_path("models/scenes/sled_straight.yaml"), "--sweep", "nonesuch=0:1:3"}) == 1);
+  CHECK(run({"linearize", source_path("models/scenes/linearize/rolling_disk_upright.yaml"), "--sweep",
+             "spin_rate=1:4"}) == 2);
+  CHECK(run({"linearize", source_path("models/scenes/linearize/sled_straight.yaml"), "--sweep",
+             "nonesuch=0:1:3"}) == 1);
+}
+
+TEST_CASE("every shipped linearize scene runs through the command", "[linearize]") {
+  for (const auto& e : fs::directory_iterator(source_path("models/scenes/linearize"))) {
+    if (e.path().extension() != ".yaml") continue;
+    INFO(e.path().string());
+    CHECK(run({"linearize", e.path().string(), "-q", "--second-order"}) == 0);
+  }
 }

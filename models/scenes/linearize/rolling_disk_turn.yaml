@@ -3,7 +3,7 @@
 # are given; the yaw and spin rates are solved (guesses below) so that the motion is steady:
 # (C + m r^2) (phi' + psi' sin(theta)) psi' cos(theta) = A psi'^2 sin(theta) cos(theta) - m g r sin(theta)
 # (models/rolling_disk.yaml). Then its modes.
-model: ../rolling_disk.yaml
+model: ../../rolling_disk.yaml
 operating_point:
   coordinates: {theta: 0.2}
   speeds: {yaw_rate: -1, lean_rate: 0, spin_rate: 5}
