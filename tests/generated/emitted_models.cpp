@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "cartesian_pendulum.hpp"
+#include "chaplygin_ball.hpp"
 #include "diff_drive.hpp"
 #include "diff_drive_flat.hpp"
 #include "double_pendulum.hpp"
@@ -98,6 +99,7 @@ const std::vector<EmittedModel>& emitted_models() {
       MAGGI_TEST_MODEL(vehicle_dependent, "vehicle_dependent.yaml"),
       MAGGI_TEST_MODEL(fourbar_cartesian, "fourbar_cartesian.yaml"),
       MAGGI_TEST_MODEL(fourbar_cartesian_dependent, "fourbar_cartesian_dependent.yaml"),
+      MAGGI_TEST_MODEL(chaplygin_ball, "chaplygin_ball.yaml"),
   };
   return models;
 }

@@ -105,6 +105,7 @@ TEST_CASE("every emitted model agrees with the Routh-Voss multiplier formulation
         if (M.name.rfind("vehicle", 0) == 0) x[4] = d(-1.2, 1.2);  // cos(delta) = 0: the front wheel across
         if (M.name.rfind("fourbar", 0) == 0)  // sin(th2 - th3) = 0: coupler and rocker aligned
           while (std::abs(std::sin(x[5] - x[8])) < 0.3) x[8] = d(-3, 3);
+        if (M.name == "chaplygin_ball") x[3] = d(-1.2, 1.2);  // cos(theta) = 0: the Euler angles' singular set
         for (int b = 0; b < M.k; ++b) x[M.n + b] = d(-2, 2);
         for (auto& pi : p) pi *= d(0.7, 1.4);  // perturbed defaults keep masses and lengths positive
         for (auto& ui : u) ui = d(-3, 3);
