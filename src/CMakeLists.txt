@@ -23,6 +23,7 @@ add_library(maggi_core STATIC
   emit/render.cpp
   emit/emit_header.cpp
   emit/emit_latex.cpp
+  emit/emit_tape.cpp
   driver/pipeline.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/templates_embedded.cpp)
 target_include_directories(maggi_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -294,4 +294,20 @@ std::optional<std::string> emit_header_for(const std::string& model_path, Diagno
   }
 }
 
+std::optional<EmittedModel> emit_model_for(const std::string& model_path, Diagnostics& diags,
+                                           const HeaderOptions& options) {
+  auto spec = parse_model(model_path, diags, options.scene ? &*options.scene : nullptr);
+  if (!spec) return std::nullopt;
+  try {
+    auto sys = derive_as(*spec, options.formulation, diags);
+    if (!sys) return std::nullopt;
+    const KernelSet ks = optimize(*sys, spec->specialization.outputs);
+    return EmittedModel{emit_header(*spec, *sys, ks), tape::serialize(emit_tape(*spec, *sys, ks))};
+  } catch (const std::exception& e) {
+    diags.error({model_path, 0, 0}, std::string("derivation failed: ") + e.what(),
+                "this is a bug in maggi-gen if the model file is valid; please report it with the model");
+    return std::nullopt;
+  }
+}
+
 }  // namespace maggi

@@ -47,6 +47,15 @@ struct HeaderOptions {
 std::optional<std::string> emit_header_for(const std::string& model_path, Diagnostics& diags,
                                            const HeaderOptions& options = {});
 
+// The header and, from the same kernels, the register tape the runtime evaluates without a compiler
+// (emit/tape.hpp, in its text form tape::serialize): one derivation for both.
+struct EmittedModel {
+  std::string header;
+  std::string tape;
+};
+std::optional<EmittedModel> emit_model_for(const std::string& model_path, Diagnostics& diags,
+                                           const HeaderOptions& options = {});
+
 // What a scene request does to a model (parse stage only, milliseconds): its errors and warnings
 // in `diags`, nullopt on error. The runtime calls it on every run, also when the header comes
 // from a cache, so a scene's diagnostics never depend on the cache.

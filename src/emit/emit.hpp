@@ -4,6 +4,7 @@
 #include <string>
 
 #include "derive/derive.hpp"
+#include "emit/tape.hpp"
 #include "optimize/optimize.hpp"
 #include "parse/model_spec.hpp"
 
@@ -14,6 +15,8 @@ inline constexpr const char* kVersion = "0.1.0";
 // Kernels with more than split_at temporaries are emitted as part functions filling a workspace
 // array (g++ time grows faster than linearly with the size of one function).
 std::string emit_header(const ModelSpec& spec, const MaggiSystem& sys, const KernelSet& ks, int split_at = 1500);
+// The same kernels as a register tape for the runtime's evaluator (emit/tape.hpp): no compiler needed.
+tape::Tape emit_tape(const ModelSpec& spec, const MaggiSystem& sys, const KernelSet& ks);
 std::string emit_latex(const ModelSpec& spec, const MaggiSystem& sys, bool standalone_document);
 
 }  // namespace maggi

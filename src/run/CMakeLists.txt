@@ -12,6 +12,7 @@ endforeach()
 add_library(maggi_run STATIC
   compiled_model.cpp
   cvode.cpp
+  evaluator.cpp
   free_sled.cpp
   integrate.cpp
   model_source.cpp

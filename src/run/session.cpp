@@ -11,6 +11,8 @@
 #include <fmt/format.h>
 
 #include "driver/pipeline.hpp"
+#include "emit/tape.hpp"
+#include "run/evaluator.hpp"
 
 namespace maggi::run {
 
@@ -40,25 +42,73 @@ std::string executable_identity() {
 
 }  // namespace
 
+namespace {
+
+// The skeleton of templates/model.hpp.in: a memoized header without it was cut short or is not ours.
+bool looks_like_our_header(const std::string& h) {
+  const auto tail = h.size() > 256 ? h.size() - 256 : 0;
+  return h.rfind("// ", 0) == 0 && h.find("#pragma once") != std::string::npos &&
+         h.find("\nnamespace ") != std::string::npos && h.find("}  // namespace ", tail) != std::string::npos &&
+         h.back() == '\n';
+}
+
+}  // namespace
+
+std::optional<ModelSources> memoized_model(const std::string& model_path, const maggi::HeaderOptions& options,
+                                           const std::string& cache_dir, std::string* diagnostics,
+                                           std::string* damaged) {
+  if (damaged) damaged->clear();
+  const auto emit = [&]() -> std::optional<ModelSources> {
+    maggi::Diagnostics diags;
+    auto e = maggi::emit_model_for(model_path, diags, options);
+    if (!e) {
+      if (diagnostics) *diagnostics = maggi::format(diags);
+      return std::nullopt;
+    }
+    return ModelSources{std::move(e->header), std::move(e->tape)};
+  };
+  const auto model_text = read_text(model_path);
+  const std::string exe = executable_identity();
+  if (!model_text || exe.empty()) return emit();
+  // the scene's file name only reaches the header's comments: leave it out of the key
+  maggi::HeaderOptions keyed = options;
+  if (keyed.scene) keyed.scene->scene_file.clear();
+  const std::uint64_t key = content_hash(*model_text + "\x1f" + keyed.cache_key() + "\x1f" + exe);
+  const std::filesystem::path dir = std::filesystem::path(cache_dir) / "headers";
+  const std::filesystem::path memo_h = dir / fmt::format("{:016x}.hpp", key);
+  const std::filesystem::path memo_t = dir / fmt::format("{:016x}.tape", key);
+  auto header = read_text(memo_h.string());
+  auto tape_text = read_text(memo_t.string());
+  if (header && tape_text) {
+    std::string why;
+    if (!looks_like_our_header(*header)) why = memo_h.string() + " is not a maggi-gen header (truncated or overwritten)";
+    else if (!tape::parse_tape(*tape_text, &why)) why = memo_t.string() + " is " + why;
+    if (why.empty()) return ModelSources{std::move(*header), std::move(*tape_text)};
+    if (damaged) *damaged = why;
+  }
+  auto sources = emit();
+  if (sources) {
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    std::string error;
+    // a failed memo only costs time; the tape last, so a header without its tape is re-emitted
+    maggi::write_atomically(memo_h.string(), sources->header, error);
+    maggi::write_atomically(memo_t.string(), sources->tape, error);
+  }
+  return sources;
+}
+
 std::optional<std::string> memoized_model_header(const std::string& model_path,
                                                  const maggi::HeaderOptions& options,
                                                  const std::string& cache_dir,
                                                  std::string* diagnostics) {
-  const auto model_text = read_text(model_path);
-  const std::string exe = executable_identity();
-  if (!model_text || exe.empty()) return emit_model_header(model_path, options, diagnostics);
-  const std::uint64_t key = content_hash(*model_text + "\x1f" + options.cache_key() + "\x1f" + exe);
-  const std::filesystem::path memo =
-      std::filesystem::path(cache_dir) / "headers" / fmt::format("{:016x}.hpp", key);
-  if (auto text = read_text(memo.string())) return text;
-  auto header = emit_model_header(model_path, options, diagnostics);
-  if (header) {
-    std::error_code ec;
-    std::filesystem::create_directories(memo.parent_path(), ec);
-    std::string error;
-    maggi::write_atomically(memo.string(), *header, error);  // a failed memo only costs time
-  }
-  return header;
+  auto sources = memoized_model(model_path, options, cache_dir, diagnostics);
+  if (!sources) return std::nullopt;
+  return std::move(sources->header);
+}
+
+bool valid_backend(const std::string& name) {
+  return name == "auto" || name == "compiled" || name == "interpreted";
 }
 
 std::optional<Session> open_session(const SessionRequest& req, int* exit_code) {
@@ -71,10 +121,30 @@ std::optional<Session> open_session(const SessionRequest& req, int* exit_code) {
   }
 
   if (req.t_end) scene->t_end = *req.t_end;
+  if (!valid_backend(req.backend)) {
+    std::cerr << "error: unknown backend '" << req.backend << "'\n  hint: --backend auto, compiled or interpreted\n";
+    *exit_code = kUsage;
+    return std::nullopt;
+  }
+  Session s;
+  s.build_options = BuildOptions::defaults();
+  // the kernel set: what the integrator and the caller use (the rest comes from the tape evaluator)
+  std::optional<Method> method = req.method.empty() ? std::optional<Method>(scene->integrator.method)
+                                                    : method_from_name(req.method);
+  s.build_options.jacobian = req.jacobian || (method && (*method == Method::rosenbrock4 || is_cvode(*method)));
+  s.build_options.long_double = req.long_double;
+
   std::optional<std::string> header;
+  std::optional<tape::Tape> tp;
   std::string name;
   std::optional<maggi::Specialization> specialization;
   if (!req.header_path.empty()) {
+    if (req.backend == "interpreted") {
+      std::cerr << "error: --backend interpreted evaluates the model's tape, and --header gives no model\n"
+                << "  hint: drop --header (the scene's model is derived), or use --backend compiled\n";
+      *exit_code = kUsage;
+      return std::nullopt;
+    }
     if (!scene->request.all_effects || !scene->request.fixed.empty())
       diags.warning(scene->request.effects_at.line ? scene->request.effects_at : scene->request.fixed_at,
                     "the scene's effects: and fixed: shape a generated header; --header " + req.header_path +
@@ -87,6 +157,8 @@ std::optional<Session> open_session(const SessionRequest& req, int* exit_code) {
       return std::nullopt;
     }
     name = namespace_of(*header);
+    // a given header has no tape to take missing kernels from: compile them all
+    s.build_options.jacobian = s.build_options.long_double = true;
   } else {
     // checked on every run (a cached header says nothing about the scene's names)
     specialization = scene_specialization(*scene, diags);
@@ -96,12 +168,14 @@ std::optional<Session> open_session(const SessionRequest& req, int* exit_code) {
       return std::nullopt;
     }
     diags = Diagnostics{};
-    std::string diagnostics;
+    std::string diagnostics, damaged;
     maggi::HeaderOptions options;
     options.formulation = scene->formulation;
     options.scene = scene->request;
-    header = memoized_model_header(scene->model_path, options, default_cache_dir(), &diagnostics);
-    if (!header) {
+    auto sources = memoized_model(scene->model_path, options, default_cache_dir(), &diagnostics, &damaged);
+    if (!damaged.empty())
+      std::cerr << "warning: damaged cache entry: " << damaged << "; derived again and replaced\n";
+    if (!sources) {
       std::cerr << diagnostics;
       Diagnostic d{Severity::error, scene->model_at, "the model '" + scene->model_path + "' has errors",
                    "fix the model file (see the messages above)"};
@@ -109,19 +183,58 @@ std::optional<Session> open_session(const SessionRequest& req, int* exit_code) {
       *exit_code = kBadInput;
       return std::nullopt;
     }
+    std::string why;
+    tp = tape::parse_tape(sources->tape, &why);
+    if (!tp) {
+      std::cerr << "error: the model's tape: " << why << "\n  hint: this is a bug in maggi-gen; please report it\n";
+      *exit_code = kCompileFailed;
+      return std::nullopt;
+    }
+    header = std::move(sources->header);
     name = model_name(scene->model_path);
     if (name.empty()) name = namespace_of(*header);
   }
 
-  Session s;
-  s.build_options = BuildOptions::defaults();
   std::string error;
-  auto model = build_model(*header, name, s.build_options, &s.build, &error);
+  std::shared_ptr<const CompiledModel> model;
+  const std::string backend = req.header_path.empty() ? req.backend : "compiled";
+  if (backend == "interpreted") {
+    model = interpreted_model(*tp, &error);
+    s.backend_reason = "--backend interpreted: the tape evaluator, no compiler";
+  } else if (backend == "compiled") {
+    model = build_model(*header, name, s.build_options, &s.build, &error);
+    if (model && tp) model = completed_model(model, *tp, &error);
+    s.backend_reason = s.build.cache_hit ? "the cached object" : fmt::format("compiled now ({:.2f} s)", s.build.seconds);
+    if (!req.header_path.empty()) s.backend_reason += "; --header gives no tape, so every kernel is compiled";
+    if (!s.build.rebuilt.empty())
+      s.backend_reason += "; the cached object was damaged (" + s.build.rebuilt + ") and has been rebuilt";
+  } else {
+    std::string damaged;
+    model = load_cached(*header, name, s.build_options, &s.build, &damaged);
+    if (model) {
+      model = completed_model(model, *tp, &error);
+      s.backend_reason = "auto: the cached object";
+    } else {
+      model = interpreted_model(*tp, &error);
+      std::string started;
+      const bool background = start_background_build(*header, name, s.build_options, &started);
+      s.build.directory = cache_entry(*header, name, s.build_options);
+      s.backend_reason = background ? "auto: no compiled object in the cache yet; the tape evaluator runs now and " +
+                                          s.build_options.compiler + " compiles " + s.build.directory +
+                                          " in the background for the next run"
+                                    : "auto: no compiled object in the cache, and " + started;
+      if (!damaged.empty()) {
+        s.backend_reason += "; the cached object was damaged (" + damaged + "), removed and rebuilt in the background";
+        s.build.rebuilt = damaged;
+      }
+    }
+  }
   if (!model) {
     std::cerr << "error: " << error << "\n";
     *exit_code = kCompileFailed;
     return std::nullopt;
   }
+  s.backend = model->backend;
   auto problem = bind_scene(*scene, model, diags, specialization ? &*specialization : nullptr);
   std::cerr << format(diags);
   if (!problem) {

@@ -25,6 +25,18 @@ std::optional<std::string> memoized_model_header(const std::string& model_path,
                                                  const std::string& cache_dir,
                                                  std::string* diagnostics);
 
+// The header and the tape of one derivation (maggi::emit_model_for), memoized as above in
+// CACHE_DIR/headers/KEY.hpp and KEY.tape. The key leaves out the scene's file name (scenes that
+// ask for the same code share the entry; its header's comment names the scene that made it). A
+// memo that is not ours (truncated, garbage: no header skeleton, a tape that does not parse) is
+// regenerated and *damaged says why.
+struct ModelSources {
+  std::string header, tape;
+};
+std::optional<ModelSources> memoized_model(const std::string& model_path, const maggi::HeaderOptions& options,
+                                           const std::string& cache_dir, std::string* diagnostics,
+                                           std::string* damaged = nullptr);
+
 // The scene's effects, fixed parameters and outputs checked against its model file (parse stage
 // only): errors and warnings into diags; nullopt on errors.
 std::optional<maggi::Specialization> scene_specialization(const Scene& scene, Diagnostics& diags);
@@ -38,13 +50,28 @@ struct Session {
   std::optional<maggi::Specialization> specialization;  // what the header was specialized to
   BuildOptions build_options;
   BuildInfo build;
+  std::string backend;         // "compiled" or "interpreted" (the tape evaluator)
+  std::string backend_reason;  // why, for the summary (a background compile, a damaged entry, ...)
 };
 
 struct SessionRequest {
   std::string scene_path;
   std::string header_path;  // optional: use this header instead of running the pipeline
   std::optional<double> t_end;  // optional: override the scene's end time
+  // --backend: "auto" (the compiled object when the cache has it, else the tape evaluator at once
+  // and the compile in a detached background process for the next run), "compiled" (compile now
+  // and wait), "interpreted" (the tape evaluator, no compiler)
+  std::string backend = "auto";
+  // The kernel set to compile: jacobian and input_jacobian when `method` (the caller's override,
+  // else the scene's integrator) needs one (rosenbrock4, cvode_*) or `jacobian`; long double only
+  // for `long_double`. Kernels left out come from the tape evaluator.
+  std::string method;
+  bool jacobian = false;
+  bool long_double = false;
 };
+
+// "auto", "compiled", "interpreted"; else nullopt.
+bool valid_backend(const std::string& name);
 
 // Prints diagnostics to stderr; on failure sets *exit_code.
 std::optional<Session> open_session(const SessionRequest& req, int* exit_code);

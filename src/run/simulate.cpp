@@ -40,6 +40,9 @@ int simulate_main(int argc, char** argv) {
   app.add_option("--step", step, "fixed step size (0: adaptive)");
   app.add_option("--t-end", req.t_end, "override the end time");
   app.add_option("--header", req.header_path, "use this emitted header instead of running the pipeline");
+  app.add_option("--backend", req.backend,
+                 "auto (the cached compiled object, else the tape evaluator now and the compile in the background), "
+                 "compiled (compile and wait), interpreted (the tape evaluator)");
   app.add_flag("-q,--quiet", quiet, "no summary");
   try {
     app.parse(argc, argv);
@@ -48,6 +51,7 @@ int simulate_main(int argc, char** argv) {
   }
 
   int code = kOk;
+  req.method = method;  // the kernel set: a jacobian only for the methods that use one
   auto session = open_session(req, &code);
   if (!session) return code;
   Scene& sc = session->scene;
@@ -115,9 +119,15 @@ int simulate_main(int argc, char** argv) {
   for (int i = 0; i < m.n_state; ++i)
     final_state += fmt::format("{}{} = {:.10g}", i ? ", " : "", m.state_names[std::size_t(i)], tr.row(tr.t.size() - 1)[i]);
   fmt::print("simulate {} (model {}, {} states)\n", sc.path, m.name, m.n_state);
-  fmt::print("  model     {} {} ({:.2f} s)\n", session->build.cache_hit ? "cached" : "compiled",
-             session->build.directory, session->build.seconds);
-  fmt::print("  compiler  {}\n", session->build_options.command_line());
+  if (session->backend == "interpreted")
+    fmt::print("  model     {} (tape evaluator)\n", m.name);
+  else
+    fmt::print("  model     {} {} ({:.2f} s)\n", session->build.cache_hit ? "cached" : "compiled",
+               session->build.directory, session->build.seconds);
+  fmt::print("  backend   {}: {}\n", session->backend, session->backend_reason);
+  if (m.backend == "compiled" && m.kernel_sources != "all kernels from the compiled object")
+    fmt::print("  kernels   {}\n", m.kernel_sources);
+  fmt::print("  compiler  {} (kernel set {})\n", session->build_options.command_line(), session->build_options.kernel_set());
   if (const auto& sp = session->specialization) {
     std::vector<std::string> folded;
     for (const auto& f : sp->folded) folded.push_back(f.name + " = " + f.text);

@@ -151,6 +151,9 @@ int work_precision_main(int argc, char** argv) {
   app.add_option("--repeats", repeats, "timing repeats per setting (median; default: the scene's, else 5)");
   app.add_option("--methods", methods_text, "comma-separated subset: rk4,dopri5,rkf78,bulirsch_stoer,rosenbrock4,cvode_adams,cvode_bdf");
   app.add_option("--header", req.header_path, "use this emitted header instead of running the pipeline");
+  app.add_option("--backend", req.backend, "auto, compiled or interpreted (as for simulate)");
+  req.jacobian = true;     // the sweep runs rosenbrock4 and CVODE
+  req.long_double = true;  // and a long double reference
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -202,6 +205,7 @@ int work_precision_main(int argc, char** argv) {
              pb.times.size(), pb.t0(), pb.t_end());
   fmt::print("  model      {} {} ({:.2f} s; {})\n", session->build.cache_hit ? "cached" : "compiled",
              session->build.directory, session->build.seconds, session->build_options.command_line());
+  fmt::print("  backend    {}: {}\n", session->backend, session->backend_reason);
   fmt::print("  jacobian   {} (rosenbrock4, cvode_adams, cvode_bdf)\n", pb.model->jacobian_kind);
   fmt::print("  reference  {} ({:.3f} s{})\n", ref.kind, ref.wall_s,
              ref.stats.steps ? fmt::format(", {} steps", ref.stats.steps) : "");
