@@ -71,6 +71,8 @@ maggi_add_test(test_generated generated/test_generated.cpp generated/test_models
 target_link_libraries(test_generated PRIVATE maggi_emitted_models)
 
 # CLI-level checks: nothing half-written on error; the LaTeX document compiles.
+add_test(NAME cli_backends_and_cache_damage
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/backends_and_cache_damage.sh $<TARGET_FILE:maggi-gen> ${PROJECT_SOURCE_DIR})
 add_test(NAME cli_errors_leave_no_output
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/errors_leave_no_output.sh $<TARGET_FILE:maggi-gen> ${PROJECT_SOURCE_DIR})
 if(PDFLATEX)

@@ -481,6 +481,26 @@ std::string declared_kind(const std::string& header, const std::string& key) {
   return header.substr(start, header.find('"', start) - start);
 }
 
+// Size and hash of a compiled object, written beside it. dlopen of a truncated object can raise
+// SIGBUS (its segments are mapped past the end of the file), so a cached object is loaded only
+// when it still matches.
+std::string object_sum(const std::string& bytes) {
+  return fmt::format("{} {:016x}\n", bytes.size(), content_hash(bytes));
+}
+
+bool verify_object(const fs::path& so, std::string* why) {
+  const std::string sum = read_file(fs::path(so.string() + ".sum"));
+  if (sum.empty()) {
+    if (why) *why = fmt::format("cannot load {}: no checksum beside it (an interrupted compile)", so.string());
+    return false;
+  }
+  if (object_sum(read_file(so)) != sum) {
+    if (why) *why = fmt::format("cannot load {}: it does not match its checksum (truncated or overwritten)", so.string());
+    return false;
+  }
+  return true;
+}
+
 // The shim's macros for the kernel set (see kShim).
 std::vector<std::string> kernel_set_flags(const BuildOptions& o) {
   std::vector<std::string> f;
@@ -514,6 +534,9 @@ bool compile_entry(const fs::path& dir, const std::string& header_text, const st
     fs::remove(tmp, ec);
     return false;
   }
+  // the checksum first: an object without a matching one is never loaded (see verify_object)
+  const std::string object = read_file(tmp);
+  write_file(dir / "model.so.sum", object_sum(object));
   fs::rename(tmp, dir / "model.so", ec);
   if (ec && error) *error = fmt::format("cannot move {} into the cache: {}", tmp.string(), ec.message());
   return !ec;
@@ -589,6 +612,7 @@ fs::path entry_dir(const std::string& header_text, const std::string& name, cons
 std::shared_ptr<const CompiledModel> load_entry(const fs::path& so, const std::string& header_text,
                                                 const std::string& name, const BuildOptions& options,
                                                 std::string* error) {
+  if (!verify_object(so, error)) return nullptr;
   return load(so, name, declared_kind(header_text, "jacobian_kind"), declared_kind(header_text, "input_jacobian_kind"),
               options, error);
 }
