@@ -17,7 +17,7 @@ while [ $# -gt 0 ]; do
   esac
 done
 scenes=("$@")
-[ ${#scenes[@]} -gt 0 ] || scenes=(models/scenes/sled_free.yaml models/scenes/ntrailer_N8.yaml models/scenes/ntrailer_N32.yaml)
+[ ${#scenes[@]} -gt 0 ] || scenes=(models/scenes/sled_free.yaml bench/first_result/scenes/ntrailer_N8.yaml bench/first_result/scenes/ntrailer_N32.yaml)
 cmake --build "$build" --target maggi-gen --parallel 2 >/dev/null
 exec python3 - "$build/maggi-gen" "$before" "${scenes[@]}" <<'PY'
 import glob, os, shutil, subprocess, sys, tempfile, time

@@ -1,8 +1,9 @@
 # A tractor pulling 32 on-axle-hitched trailers (models/ntrailer/ntrailer_N32.yaml): a constant
 # driving force and a slowly alternating steering torque, from rest but for the forward speed.
-# The scene of the time-to-first-result benchmark (bench/first_result/).
+# The scene of the time-to-first-result benchmark (bench/first_result/run.sh); kept here, not in
+# models/scenes/, because the suite compiles every shipped scene with its full model.
 description: n-trailer N = 32, driven and steered
-model: ../ntrailer/ntrailer_N32.yaml
+model: ../../../models/ntrailer/ntrailer_N32.yaml
 inputs:
   F: 0.5
   tau: "0.05*sin(t)"
