@@ -48,4 +48,15 @@ for f in "$dir"/cache/headers/*; do echo garbage >"$f"; done
 grep -q "warning: damaged cache entry" "$dir/out" || fail "damaged memos are not reported: $(cat "$dir/out")"
 "$gen" simulate "$scene" --backend interpreted >"$dir/out" 2>&1 || fail "after re-deriving"
 grep -q "damaged" "$dir/out" && fail "the memos were not replaced: $(cat "$dir/out")"
+# two scene files that differ in initial state, inputs, t_end, tolerances and name: one object,
+# also when the second run derives its header anew (its memo removed)
+mkdir "$dir/scenes"
+sed "s|^model: .*|model: $src/models/sled.yaml|" "$scene" >"$dir/scenes/one.yaml"
+sed -e "s|^model: .*|model: $src/models/sled.yaml|" -e "s|^initial: .*|initial: {x: 1, y: 2, phi: 0.5, v: 0.7, w: 1.0}|" \
+    -e "s|^t_end: .*|t_end: 3|" -e "s|rtol: 1e-10|rtol: 1e-8|" "$scene" >"$dir/scenes/two.yaml"
+cmp -s "$dir/scenes/one.yaml" "$dir/scenes/two.yaml" && fail "the two scenes are the same"
+"$gen" simulate "$dir/scenes/one.yaml" --backend compiled >"$dir/out" 2>&1 || fail "scene one: $(cat "$dir/out")"
+rm -rf "$dir/cache/headers"
+"$gen" simulate "$dir/scenes/two.yaml" --backend compiled >"$dir/out" 2>&1 || fail "scene two: $(cat "$dir/out")"
+grep -q "backend   compiled: the cached object" "$dir/out" || fail "scene two compiled again: $(cat "$dir/out")"
 echo "ok"

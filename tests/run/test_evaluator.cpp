@@ -244,50 +244,57 @@ TEST_CASE("an evaluator call allocates nothing", "[evaluator]") {
   }
 }
 
-TEST_CASE("scenes that differ only in state, inputs, t_end or tolerances share one compiled object",
+TEST_CASE("headers that differ only in comments (the scene's file name) share one compiled object",
           "[compile_cache]") {
+  // Two scene files differing in initial state, inputs, t_end, tolerances and name give headers
+  // that differ in the comment naming the scene only (through the CLI, where the term order is
+  // reproducible: tests/cli/backends_and_cache_damage.sh). Within one process a second
+  // derivation may order terms differently, so here the second header is the first one with
+  // another scene file in its comments.
   const fs::path dir = fresh_dir("code-identity-test");
   const std::string base = read(source_path("models/scenes/sled_free.yaml"));
   const std::string model_line = "model: " + source_path("models/sled.yaml");
-  const auto scene_text = [&](const std::string& extra) {
-    std::string s;
-    std::istringstream in(base);
-    for (std::string line; std::getline(in, line);) s += (line.rfind("model:", 0) == 0 ? model_line : line) + "\n";
-    return s + extra;
-  };
-  std::ofstream(dir / "a.yaml") << scene_text("");
-  std::ofstream(dir / "b.yaml") << scene_text("# another scene file, comments and all\n");
-  std::vector<std::string> headers;
-  for (const char* f : {"a.yaml", "b.yaml"}) {
-    maggi::Diagnostics diags;
-    auto sc = load_scene((dir / f).string(), diags);
-    INFO(maggi::format(diags));
-    REQUIRE(sc);
-    maggi::HeaderOptions options;
-    options.formulation = sc->formulation;
-    options.scene = sc->request;
-    auto e = maggi::emit_model_for(sc->model_path, diags, options);
-    REQUIRE(e);
-    headers.push_back(e->header);
-  }
-  // the headers differ in their comments (the scene file's name) only
-  CHECK(headers[0] != headers[1]);
-  CHECK(code_identity(headers[0]) == code_identity(headers[1]));
+  std::string text;
+  std::istringstream in(base);
+  for (std::string line; std::getline(in, line);) text += (line.rfind("model:", 0) == 0 ? model_line : line) + "\n";
+  std::ofstream(dir / "a.yaml") << text;
+  maggi::Diagnostics diags;
+  auto sc = load_scene((dir / "a.yaml").string(), diags);
+  INFO(maggi::format(diags));
+  REQUIRE(sc);
+  maggi::HeaderOptions options;
+  options.formulation = sc->formulation;
+  options.scene = sc->request;
+  auto e = maggi::emit_model_for(sc->model_path, diags, options);
+  REQUIRE(e);
+  const std::string a = e->header;
+  const std::string scene_a = (dir / "a.yaml").string();
+  REQUIRE(a.find(scene_a) != std::string::npos);
+  std::string b = a;
+  for (std::size_t at; (at = b.find(scene_a)) != std::string::npos;) b.replace(at, scene_a.size(), "/elsewhere/b.yaml");
+  CHECK(a != b);
+  CHECK(code_identity(a) == code_identity(b));
   BuildOptions opt = BuildOptions::defaults();
   opt.cache_dir = (dir / "cache").string();
   opt.jacobian = opt.long_double = false;
-  CHECK(cache_entry(headers[0], "sled", opt) == cache_entry(headers[1], "sled", opt));
+  CHECK(cache_entry(a, "sled", opt) == cache_entry(b, "sled", opt));
   BuildInfo first, second;
   std::string error;
-  REQUIRE(build_model(headers[0], "sled", opt, &first, &error));
-  REQUIRE(build_model(headers[1], "sled", opt, &second, &error));
+  REQUIRE(build_model(a, "sled", opt, &first, &error));
+  REQUIRE(build_model(b, "sled", opt, &second, &error));
   CHECK_FALSE(first.cache_hit);
   CHECK(second.cache_hit);
-  // the kernel set is part of the key
+  // code is code: another default value is another object, and so is another kernel set
+  const std::string i_default = "Scalar I = static_cast<Scalar>(0.4L);";
+  const auto at = a.find(i_default);
+  REQUIRE(at != std::string::npos);
+  std::string c = a;
+  c.replace(at, i_default.size(), "Scalar I = static_cast<Scalar>(0.5L);");
+  CHECK(cache_entry(c, "sled", opt) != cache_entry(a, "sled", opt));
   BuildOptions with_jacobian = opt;
   with_jacobian.jacobian = true;
-  CHECK(cache_entry(headers[0], "sled", with_jacobian) != cache_entry(headers[0], "sled", opt));
-  // a comment in the code is not the code, but a string literal holding "//" is
+  CHECK(cache_entry(a, "sled", with_jacobian) != cache_entry(a, "sled", opt));
+  // a comment is not code, but a string literal holding "//" is
   CHECK(code_identity("int a; // x\n") == code_identity("int a; // y\n"));
   CHECK(code_identity("const char* s = \"//x\";\n") != code_identity("const char* s = \"//y\";\n"));
 }
@@ -343,11 +350,15 @@ TEST_CASE("a damaged memoized header or tape is detected and derived again", "[c
     (e.path().extension() == ".hpp" ? hpp : tape) = e.path();
   REQUIRE(!hpp.empty());
   REQUIRE(!tape.empty());
+  // derived again (in this process the term order may differ from the first derivation's, so
+  // the texts are checked for being whole, not for equality) and stored again
   const auto again = [&] {
     auto s = memoized_model(model, {}, dir.string(), &diagnostics, &damaged);
     REQUIRE(s);
-    CHECK(s->header == good->header);
-    CHECK(s->tape == good->tape);
+    CHECK(s->header.find("}  // namespace sled") != std::string::npos);
+    CHECK(maggi::tape::parse_tape(s->tape, nullptr));
+    CHECK(read(hpp) == s->header);
+    CHECK(read(tape) == s->tape);
   };
   std::ofstream(hpp, std::ios::trunc) << good->header.substr(0, good->header.size() / 2);
   again();
