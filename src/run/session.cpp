@@ -70,10 +70,9 @@ std::optional<ModelSources> memoized_model(const std::string& model_path, const 
   const auto model_text = read_text(model_path);
   const std::string exe = executable_identity();
   if (!model_text || exe.empty()) return emit();
-  // the scene's file name only reaches the header's comments: leave it out of the key
-  maggi::HeaderOptions keyed = options;
-  if (keyed.scene) keyed.scene->scene_file.clear();
-  const std::uint64_t key = content_hash(*model_text + "\x1f" + keyed.cache_key() + "\x1f" + exe);
+  // the scene's file name is in the key: the header's comments name the scene (the compiled
+  // object's key, code_identity, leaves comments out, so such scenes still share one object)
+  const std::uint64_t key = content_hash(*model_text + "\x1f" + options.cache_key() + "\x1f" + exe);
   const std::filesystem::path dir = std::filesystem::path(cache_dir) / "headers";
   const std::filesystem::path memo_h = dir / fmt::format("{:016x}.hpp", key);
   const std::filesystem::path memo_t = dir / fmt::format("{:016x}.tape", key);

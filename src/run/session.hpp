@@ -26,8 +26,7 @@ std::optional<std::string> memoized_model_header(const std::string& model_path,
                                                  std::string* diagnostics);
 
 // The header and the tape of one derivation (maggi::emit_model_for), memoized as above in
-// CACHE_DIR/headers/KEY.hpp and KEY.tape. The key leaves out the scene's file name (scenes that
-// ask for the same code share the entry; its header's comment names the scene that made it). A
+// CACHE_DIR/headers/KEY.hpp and KEY.tape. A
 // memo that is not ours (truncated, garbage: no header skeleton, a tape that does not parse) is
 // regenerated and *damaged says why.
 struct ModelSources {
