@@ -7,8 +7,8 @@
 #include <algorithm>
 #include <array>
 #include <cstdio>
-#include <map>
 #include <cstdlib>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 #include <unordered_map>
@@ -51,7 +51,8 @@ class Lowering {
     return emit(tape::Op::constant, std::int32_t(pr_.constants.size() - 1));
   }
   std::int32_t integer(const numeric& x) {
-    if (abs(x) > numeric("9007199254740992")) throw std::invalid_argument("integer too large to evaluate exactly");
+    if (abs(x) > numeric("9007199254740992"))
+      throw std::invalid_argument("integer too large to evaluate exactly");
     return constant(static_cast<long double>(x.to_double()));
   }
   std::int32_t number(const numeric& x) {
@@ -81,10 +82,12 @@ class Lowering {
     std::vector<std::int32_t> num, den;
     for (size_t i = 0; i < e.nops(); ++i) {
       const ex& f = e.op(i);
-      if (is_a<numeric>(f)) coeff *= ex_to<numeric>(f);
+      if (is_a<numeric>(f))
+        coeff *= ex_to<numeric>(f);
       else if (is_a<GiNaC::power>(f) && is_a<numeric>(f.op(1)) && ex_to<numeric>(f.op(1)).is_negative())
         den.push_back(power(f.op(0), -ex_to<numeric>(f.op(1))));
-      else num.push_back(lower(f));
+      else
+        num.push_back(lower(f));
     }
     const bool neg = coeff.is_negative();
     const numeric c = abs(coeff);
@@ -102,14 +105,17 @@ class Lowering {
   std::int32_t sum(const ex& e) {
     // the printer's order: the first positive term first (detail::print_sum)
     std::vector<ex> terms(e.begin(), e.end());
-    auto first = std::find_if(terms.begin(), terms.end(), [](const ex& x) { return !detail::negative_term(x); });
+    auto first =
+        std::find_if(terms.begin(), terms.end(), [](const ex& x) { return !detail::negative_term(x); });
     if (first != terms.end()) std::rotate(terms.begin(), first, first + 1);
     std::int32_t r = -1;
     for (const auto& term : terms) {
       const bool minus = detail::negative_term(term);
       const std::int32_t v = lower(minus ? -term : term);
-      if (r < 0) r = minus ? emit(tape::Op::neg, v) : v;
-      else r = emit(minus ? tape::Op::sub : tape::Op::add, r, v);
+      if (r < 0)
+        r = minus ? emit(tape::Op::neg, v) : v;
+      else
+        r = emit(minus ? tape::Op::sub : tape::Op::add, r, v);
     }
     return r;
   }
@@ -118,7 +124,8 @@ class Lowering {
     if (is_a<symbol>(e)) {
       if (auto it = temps_.find(e); it != temps_.end()) return it->second;
       auto it = leaves_.find(e);
-      if (it == leaves_.end()) throw std::invalid_argument("no tape slot for symbol " + ex_to<symbol>(e).get_name());
+      if (it == leaves_.end())
+        throw std::invalid_argument("no tape slot for symbol " + ex_to<symbol>(e).get_name());
       // leaves_ encodes (op << 24) | index
       return emit(tape::Op(it->second >> 24), it->second & 0xffffff);
     }
@@ -133,8 +140,10 @@ class Lowering {
       return power(e.op(0), ex_to<numeric>(e.op(1)));
     }
     if (is_a<function>(e) && e.nops() == 1) {
-      static const std::map<std::string, tape::Op> fns = {{"sin", tape::Op::sin}, {"cos", tape::Op::cos},
-                                                          {"tan", tape::Op::tan}, {"exp", tape::Op::exp},
+      static const std::map<std::string, tape::Op> fns = {{"sin", tape::Op::sin},
+                                                          {"cos", tape::Op::cos},
+                                                          {"tan", tape::Op::tan},
+                                                          {"exp", tape::Op::exp},
                                                           {"log", tape::Op::log}};
       auto it = fns.find(ex_to<function>(e).get_name());
       if (it != fns.end()) return emit(it->second, lower(e.op(0)));
@@ -171,7 +180,9 @@ bool off_diagonal_zero(const Kernel& k, int kk) {
 tape::Tape emit_tape(const ModelSpec& spec, const MaggiSystem& sys, const KernelSet& ks) {
   tape::Tape tp;
   tp.name = spec.name;
-  tp.formulation_kind = sys.formulation == Formulation::null_space ? "null_space" : sys.hadamard ? "hadamard" : "maggi";
+  tp.formulation_kind = sys.formulation == Formulation::null_space ? "null_space"
+                        : sys.hadamard                             ? "hadamard"
+                                                                   : "maggi";
   tp.n = sys.n, tp.m = sys.m, tp.k = sys.k;
   for (const auto& c : spec.coordinates) tp.state_names.push_back(c.name);
   for (const auto& w : sys.speed_names) tp.state_names.push_back(w);
@@ -183,13 +194,15 @@ tape::Tape emit_tape(const ModelSpec& spec, const MaggiSystem& sys, const Kernel
   for (int j = 0; j < sys.m; ++j) tp.reaction_names.push_back(fmt::format("lambda_{}", j + 1));
   tp.holonomic_rows = sys.holonomic_rows;
   const CppPrinter cpp([](const symbol& s) { return s.get_name(); });
-  for (const auto& p : sys.singular) tp.pivot_names.push_back(fmt::format("{} ({})", cpp.print(p.expression), p.what));
+  for (const auto& p : sys.singular)
+    tp.pivot_names.push_back(fmt::format("{} ({})", cpp.print(p.expression), p.what));
 
   ExMap leaves;
   const auto slot = [](tape::Op op, int i) { return std::int32_t((int(op) << 24) | i); };
   for (int i = 0; i < sys.n; ++i) leaves[sys.q[i]] = slot(tape::Op::x, i);
   for (int b = 0; b < sys.k; ++b) leaves[sys.w[b]] = slot(tape::Op::x, sys.n + b);
-  for (size_t i = 0; i < spec.parameters.size(); ++i) leaves[spec.parameters[i].sym] = slot(tape::Op::p, int(i));
+  for (size_t i = 0; i < spec.parameters.size(); ++i)
+    leaves[spec.parameters[i].sym] = slot(tape::Op::p, int(i));
   for (size_t i = 0; i < spec.inputs.size(); ++i) leaves[spec.inputs[i].sym] = slot(tape::Op::u, int(i));
   leaves[sys.t] = slot(tape::Op::t, 0);
 
@@ -201,7 +214,8 @@ tape::Tape emit_tape(const ModelSpec& spec, const MaggiSystem& sys, const Kernel
     tp.rhs.diagonal_mass = off_diagonal_zero(mass, sys.k);
   }
   tp.reactions = lower_kernel(ks.reactions, ks.outputs.reactions, leaves);
-  if (maggi && sys.k > 0 && ks.outputs.reactions && sys.m > 0) tp.reactions.diagonal_mass = off_diagonal_zero(ks.reactions, sys.k);
+  if (maggi && sys.k > 0 && ks.outputs.reactions && sys.m > 0)
+    tp.reactions.diagonal_mass = off_diagonal_zero(ks.reactions, sys.k);
   tp.kinematics = lower_kernel(ks.kinematics, true, leaves);
   tp.kinetic_energy = lower_kernel(ks.kinetic_energy, ks.outputs.energy, leaves);
   tp.potential_energy = lower_kernel(ks.potential_energy, ks.outputs.energy, leaves);
@@ -218,11 +232,18 @@ namespace maggi::tape {
 
 namespace {
 
-const char* const kPrograms[] = {"rhs",        "reactions",          "kinematics",        "kinetic_energy",
-                                 "potential_energy", "constraint_residuals", "position_residuals",
-                                 "constraint_matrix", "pivots"};
+const char* const kPrograms[] = {"rhs",
+                                 "reactions",
+                                 "kinematics",
+                                 "kinetic_energy",
+                                 "potential_energy",
+                                 "constraint_residuals",
+                                 "position_residuals",
+                                 "constraint_matrix",
+                                 "pivots"};
 
-template <class T> auto programs(T& tp) {
+template <class T>
+auto programs(T& tp) {
   return std::array{&tp.rhs,
                     &tp.reactions,
                     &tp.kinematics,
@@ -248,8 +269,8 @@ std::string hexfloat(long double v) {
 }  // namespace
 
 std::string serialize(const Tape& tp) {
-  std::string s = fmt::format("maggi-tape {}\nname {}\nformulation {}\nsizes {} {} {}\n", kTapeVersion, tp.name,
-                              tp.formulation_kind, tp.n, tp.m, tp.k);
+  std::string s = fmt::format("maggi-tape {}\nname {}\nformulation {}\nsizes {} {} {}\n", kTapeVersion,
+                              tp.name, tp.formulation_kind, tp.n, tp.m, tp.k);
   put_list(s, "state_names", tp.state_names);
   put_list(s, "parameter_names", tp.parameter_names);
   put_list(s, "input_names", tp.input_names);
@@ -262,8 +283,8 @@ std::string serialize(const Tape& tp) {
   const auto ps = programs(tp);
   for (size_t i = 0; i < ps.size(); ++i) {
     const Program& p = *ps[i];
-    s += fmt::format("program {} {} {} {} {} {}\n", kPrograms[i], int(p.present), int(p.diagonal_mass), p.code.size(),
-                     p.constants.size(), p.outputs.size());
+    s += fmt::format("program {} {} {} {} {} {}\n", kPrograms[i], int(p.present), int(p.diagonal_mass),
+                     p.code.size(), p.constants.size(), p.outputs.size());
     for (const auto& in : p.code) s += fmt::format("{} {} {}\n", int(in.op), in.a, in.b);
     for (long double c : p.constants) s += hexfloat(c) + "\n";
     for (auto o : p.outputs) s += std::to_string(o) + "\n";
@@ -285,8 +306,8 @@ std::optional<Tape> parse_tape(const std::string& text, std::string* error) {
   if (version != kTapeVersion) return fail(fmt::format("version {}, expected {}", version, kTapeVersion));
   if (!(in >> key >> tp.name) || key != "name") return fail("no name");
   if (!(in >> key >> tp.formulation_kind) || key != "formulation") return fail("no formulation");
-  if (!(in >> key >> tp.n >> tp.m >> tp.k) || key != "sizes" || tp.n < 0 || tp.m < 0 || tp.k < 0 || tp.n > 100000 ||
-      tp.k > 100000)
+  if (!(in >> key >> tp.n >> tp.m >> tp.k) || key != "sizes" || tp.n < 0 || tp.m < 0 || tp.k < 0 ||
+      tp.n > 100000 || tp.k > 100000)
     return fail("no sizes");
   const auto list = [&](const char* want, std::vector<std::string>& out) {
     size_t count = 0;
@@ -304,7 +325,8 @@ std::optional<Tape> parse_tape(const std::string& text, std::string* error) {
       !list("pivot_names", tp.pivot_names))
     return fail("bad name lists");
   std::vector<std::string> words;
-  if (!list("parameter_defaults", words) || words.size() != tp.parameter_names.size()) return fail("bad defaults");
+  if (!list("parameter_defaults", words) || words.size() != tp.parameter_names.size())
+    return fail("bad defaults");
   for (const auto& w : words) tp.parameter_defaults.push_back(double(std::strtold(w.c_str(), nullptr)));
   words.clear();
   if (!list("holonomic_rows", words)) return fail("bad holonomic rows");
@@ -333,15 +355,33 @@ std::optional<Tape> parse_tape(const std::string& text, std::string* error) {
       const long reg = long(r);
       bool ok = true;
       switch (o) {
-        case Op::x: ok = a >= 0 && a < ns; break;
-        case Op::p: ok = a >= 0 && a < np; break;
-        case Op::u: ok = a >= 0 && a < nu; break;
-        case Op::t: break;
-        case Op::constant: ok = a >= 0 && a < long(nk); break;
-        case Op::add: case Op::sub: case Op::mul: case Op::div: case Op::pow:
-          ok = a >= 0 && a < reg && b >= 0 && b < reg; break;
-        case Op::powi: ok = a >= 0 && a < reg; break;
-        default: ok = a >= 0 && a < reg; break;
+        case Op::x:
+          ok = a >= 0 && a < ns;
+          break;
+        case Op::p:
+          ok = a >= 0 && a < np;
+          break;
+        case Op::u:
+          ok = a >= 0 && a < nu;
+          break;
+        case Op::t:
+          break;
+        case Op::constant:
+          ok = a >= 0 && a < long(nk);
+          break;
+        case Op::add:
+        case Op::sub:
+        case Op::mul:
+        case Op::div:
+        case Op::pow:
+          ok = a >= 0 && a < reg && b >= 0 && b < reg;
+          break;
+        case Op::powi:
+          ok = a >= 0 && a < reg;
+          break;
+        default:
+          ok = a >= 0 && a < reg;
+          break;
       }
       if (!ok) return fail(fmt::format("instruction {} of {} refers outside the tape", r, kPrograms[i]));
       p.code[r] = {o, std::int32_t(a), std::int32_t(b)};

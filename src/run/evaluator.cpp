@@ -1,13 +1,13 @@
 #include "run/evaluator.hpp"
 
-#include <cmath>
-#include <algorithm>
-#include <array>
-#include <tuple>
-#include <vector>
-
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <tuple>
+#include <vector>
 
 #include "run/detail/dense_solve.hpp"
 
@@ -16,7 +16,8 @@ namespace maggi::run {
 namespace {
 
 // A forward-mode dual number v + d eps (eps^2 = 0): one tangent direction per evaluation.
-template <class R> struct Dual {
+template <class R>
+struct Dual {
   R v = 0, d = 0;
   Dual(R value = R(0), R tangent = R(0)) : v(value), d(tangent) {}
   Dual& operator+=(const Dual& o) { return v += o.v, d += o.d, *this; }
@@ -27,7 +28,9 @@ template <class R> struct Dual {
   friend Dual operator-(const Dual& a, const Dual& b) { return {a.v - b.v, a.d - b.d}; }
   friend Dual operator-(const Dual& a) { return {-a.v, -a.d}; }
   friend Dual operator*(const Dual& a, const Dual& b) { return {a.v * b.v, a.d * b.v + a.v * b.d}; }
-  friend Dual operator/(const Dual& a, const Dual& b) { return {a.v / b.v, (a.d * b.v - a.v * b.d) / (b.v * b.v)}; }
+  friend Dual operator/(const Dual& a, const Dual& b) {
+    return {a.v / b.v, (a.d * b.v - a.v * b.d) / (b.v * b.v)};
+  }
   friend bool operator>(const Dual& a, const Dual& b) { return a.v > b.v; }
   friend Dual sqrt(const Dual& a) {
     const R s = std::sqrt(a.v);
@@ -44,7 +47,9 @@ template <class R> struct Dual {
     return {e, a.d * e};
   }
   friend Dual log(const Dual& a) { return {std::log(a.v), a.d / a.v}; }
-  friend Dual powi(const Dual& a, int n) { return {std::pow(a.v, R(n)), a.d * R(n) * std::pow(a.v, R(n - 1))}; }
+  friend Dual powi(const Dual& a, int n) {
+    return {std::pow(a.v, R(n)), a.d * R(n) * std::pow(a.v, R(n - 1))};
+  }
   friend Dual pow(const Dual& a, const Dual& b) {
     const R f = std::pow(a.v, b.v);
     R d = a.d * b.v * std::pow(a.v, b.v - 1);
@@ -53,12 +58,16 @@ template <class R> struct Dual {
   }
 };
 
-template <class R> R powi(R a, int n) { return std::pow(a, R(n)); }
+template <class R>
+R powi(R a, int n) {
+  return std::pow(a, R(n));
+}
 
 }  // namespace
 
 namespace detail {
-template <class R> struct RealOf<Dual<R>> {
+template <class R>
+struct RealOf<Dual<R>> {
   using type = R;
 };
 }  // namespace detail
@@ -102,7 +111,8 @@ class Evaluator {
 
   const tape::Tape& tape() const { return tp_; }
 
-  template <class S> void rhs(S t, const S* x, const S* p, const S* u, S* xdot) const {
+  template <class S>
+  void rhs(S t, const S* x, const S* p, const S* u, S* xdot) const {
     Work<S>& w = std::get<Work<S>>(work_);
     run(tp_.rhs, t, x, p, u, w.reg.data());
     const std::int32_t* o = tp_.rhs.outputs.data();
@@ -117,7 +127,8 @@ class Evaluator {
     }
   }
 
-  template <class S> void reactions(S t, const S* x, const S* p, const S* u, S* lambda) const {
+  template <class S>
+  void reactions(S t, const S* x, const S* p, const S* u, S* lambda) const {
     if (m_ == 0) return;
     Work<S>& w = std::get<Work<S>>(work_);
     run(tp_.reactions, t, x, p, u, w.reg.data());
@@ -136,20 +147,23 @@ class Evaluator {
     }
   }
 
-  template <class S> void outputs(const tape::Program& pr, S t, const S* x, const S* p, const S* u, S* out) const {
+  template <class S>
+  void outputs(const tape::Program& pr, S t, const S* x, const S* p, const S* u, S* out) const {
     Work<S>& w = std::get<Work<S>>(work_);
     run(pr, t, x, p, u, w.reg.data());
     for (std::size_t j = 0; j < pr.outputs.size(); ++j) out[j] = w.reg[pr.outputs[j]];
   }
 
-  template <class S> S scalar(const tape::Program& pr, S t, const S* x, const S* p, const S* u) const {
+  template <class S>
+  S scalar(const tape::Program& pr, S t, const S* x, const S* p, const S* u) const {
     Work<S>& w = std::get<Work<S>>(work_);
     run(pr, t, x, p, u, w.reg.data());
     return w.reg[pr.outputs[0]];
   }
 
   // d(xdot)/dx (row-major n_state x n_state), one dual-number pass of rhs per column
-  template <class S> void jacobian(S t, const S* x, const S* p, const S* u, S* J) const {
+  template <class S>
+  void jacobian(S t, const S* x, const S* p, const S* u, S* J) const {
     using D = Dual<S>;
     Work<D>& w = std::get<Work<D>>(work_);
     seed(w, x, p, u);
@@ -162,7 +176,8 @@ class Evaluator {
   }
 
   // d(xdot)/du (row-major n_state x n_inputs)
-  template <class S> void input_jacobian(S t, const S* x, const S* p, const S* u, S* B) const {
+  template <class S>
+  void input_jacobian(S t, const S* x, const S* p, const S* u, S* B) const {
     using D = Dual<S>;
     Work<D>& w = std::get<Work<D>>(work_);
     seed(w, x, p, u);
@@ -175,13 +190,15 @@ class Evaluator {
   }
 
  private:
-  template <class S> struct Work {
-    std::vector<S> reg;               // one per instruction of the largest program
+  template <class S>
+  struct Work {
+    std::vector<S> reg;  // one per instruction of the largest program
     std::vector<S> mass, vec, wdot, qdd, ws;
-    std::vector<S> xs, ps, us, out;   // the dual seeds (jacobian)
+    std::vector<S> xs, ps, us, out;  // the dual seeds (jacobian)
   };
 
-  template <class S> void size(Work<S>& w, std::size_t regs) const {
+  template <class S>
+  void size(Work<S>& w, std::size_t regs) const {
     const int N = std::max(n_, k_);
     w.reg.resize(std::max<std::size_t>(regs, 1));
     w.mass.resize(std::size_t(N * N) + 1);
@@ -195,18 +212,27 @@ class Evaluator {
     w.out.resize(std::size_t(ns_) + 1);
   }
 
-  template <class D, class S> void seed(Work<D>& w, const S* x, const S* p, const S* u) const {
+  template <class D, class S>
+  void seed(Work<D>& w, const S* x, const S* p, const S* u) const {
     for (int i = 0; i < ns_; ++i) w.xs[i] = D(x[i]);
     for (int i = 0; i < np_; ++i) w.ps[i] = D(p[i]);
     for (int i = 0; i < nu_; ++i) w.us[i] = D(u[i]);
   }
 
   std::array<const tape::Program*, 9> programs() const {
-    return {&tp_.rhs, &tp_.reactions, &tp_.kinematics, &tp_.kinetic_energy, &tp_.potential_energy,
-            &tp_.constraint_residuals, &tp_.position_residuals, &tp_.constraint_matrix, &tp_.pivots};
+    return {&tp_.rhs,
+            &tp_.reactions,
+            &tp_.kinematics,
+            &tp_.kinetic_energy,
+            &tp_.potential_energy,
+            &tp_.constraint_residuals,
+            &tp_.position_residuals,
+            &tp_.constraint_matrix,
+            &tp_.pivots};
   }
 
-  template <class S> static void run(const tape::Program& pr, S t, const S* x, const S* p, const S* u, S* r) {
+  template <class S>
+  static void run(const tape::Program& pr, S t, const S* x, const S* p, const S* u, S* r) {
     using R = detail::real_t<S>;
     using std::cos, std::exp, std::log, std::pow, std::sin, std::sqrt, std::tan;
     const tape::Instr* code = pr.code.data();
@@ -214,31 +240,68 @@ class Evaluator {
     for (std::size_t i = 0, n = pr.code.size(); i < n; ++i) {
       const tape::Instr in = code[i];
       switch (in.op) {
-        case tape::Op::x: r[i] = x[in.a]; break;
-        case tape::Op::p: r[i] = p[in.a]; break;
-        case tape::Op::u: r[i] = u[in.a]; break;
-        case tape::Op::t: r[i] = t; break;
-        case tape::Op::constant: r[i] = S(static_cast<R>(c[in.a])); break;
-        case tape::Op::add: r[i] = r[in.a] + r[in.b]; break;
-        case tape::Op::sub: r[i] = r[in.a] - r[in.b]; break;
-        case tape::Op::mul: r[i] = r[in.a] * r[in.b]; break;
-        case tape::Op::div: r[i] = r[in.a] / r[in.b]; break;
-        case tape::Op::neg: r[i] = -r[in.a]; break;
-        case tape::Op::powi: r[i] = powi(r[in.a], int(in.b)); break;
-        case tape::Op::pow: r[i] = pow(r[in.a], r[in.b]); break;
-        case tape::Op::sqrt: r[i] = sqrt(r[in.a]); break;
-        case tape::Op::sin: r[i] = sin(r[in.a]); break;
-        case tape::Op::cos: r[i] = cos(r[in.a]); break;
-        case tape::Op::tan: r[i] = tan(r[in.a]); break;
-        case tape::Op::exp: r[i] = exp(r[in.a]); break;
-        case tape::Op::log: r[i] = log(r[in.a]); break;
+        case tape::Op::x:
+          r[i] = x[in.a];
+          break;
+        case tape::Op::p:
+          r[i] = p[in.a];
+          break;
+        case tape::Op::u:
+          r[i] = u[in.a];
+          break;
+        case tape::Op::t:
+          r[i] = t;
+          break;
+        case tape::Op::constant:
+          r[i] = S(static_cast<R>(c[in.a]));
+          break;
+        case tape::Op::add:
+          r[i] = r[in.a] + r[in.b];
+          break;
+        case tape::Op::sub:
+          r[i] = r[in.a] - r[in.b];
+          break;
+        case tape::Op::mul:
+          r[i] = r[in.a] * r[in.b];
+          break;
+        case tape::Op::div:
+          r[i] = r[in.a] / r[in.b];
+          break;
+        case tape::Op::neg:
+          r[i] = -r[in.a];
+          break;
+        case tape::Op::powi:
+          r[i] = powi(r[in.a], int(in.b));
+          break;
+        case tape::Op::pow:
+          r[i] = pow(r[in.a], r[in.b]);
+          break;
+        case tape::Op::sqrt:
+          r[i] = sqrt(r[in.a]);
+          break;
+        case tape::Op::sin:
+          r[i] = sin(r[in.a]);
+          break;
+        case tape::Op::cos:
+          r[i] = cos(r[in.a]);
+          break;
+        case tape::Op::tan:
+          r[i] = tan(r[in.a]);
+          break;
+        case tape::Op::exp:
+          r[i] = exp(r[in.a]);
+          break;
+        case tape::Op::log:
+          r[i] = log(r[in.a]);
+          break;
       }
     }
   }
 
   // emit_header.cpp mass_and_force: Mbar (lower triangle) and f from the outputs at o, then
   // Mbar wdot = f (Eq. 35b) by division (diagonal Mbar) or LDL^T; returns the next output.
-  template <class S> const std::int32_t* mass_and_force(Work<S>& w, const std::int32_t* o, bool diagonal) const {
+  template <class S>
+  const std::int32_t* mass_and_force(Work<S>& w, const std::int32_t* o, bool diagonal) const {
     const int k = k_;
     if (k == 0) return o;
     S* M = w.mass.data();
@@ -254,13 +317,16 @@ class Evaluator {
         detail::poison(w.wdot.data(), k);
       return o;
     }
-    if (detail::ldlt_factor(M, k)) detail::ldlt_solve(M, k, w.wdot.data());
-    else detail::poison(w.wdot.data(), k);
+    if (detail::ldlt_factor(M, k))
+      detail::ldlt_solve(M, k, w.wdot.data());
+    else
+      detail::poison(w.wdot.data(), k);
     return o;
   }
 
   // emit_header.cpp null_space_solve: M (full), h, a, gamma from the outputs at o, then q''.
-  template <class S> void null_space(Work<S>& w, const std::int32_t* o, S* lambda) const {
+  template <class S>
+  void null_space(Work<S>& w, const std::int32_t* o, S* lambda) const {
     const int n = n_, m = m_;
     S* M = w.mass.data();
     S* h = w.vec.data();
@@ -271,8 +337,10 @@ class Evaluator {
     for (int i = 0; i < n; ++i) h[i] = w.reg[*o++];
     if (m == 0) {
       for (int i = 0; i < n; ++i) w.qdd[i] = -h[i];
-      if (detail::ldlt_factor(M, n)) detail::ldlt_solve(M, n, w.qdd.data());
-      else detail::poison(w.qdd.data(), n);
+      if (detail::ldlt_factor(M, n))
+        detail::ldlt_solve(M, n, w.qdd.data());
+      else
+        detail::poison(w.qdd.data(), n);
       return;
     }
     for (int j = 0; j < m * n; ++j) a[j] = w.reg[*o++];
@@ -287,7 +355,8 @@ class Evaluator {
 
 namespace {
 
-template <class S> void bind(const Evaluator& e, Kernels<S>& k, bool only_missing) {
+template <class S>
+void bind(const Evaluator& e, Kernels<S>& k, bool only_missing) {
   using V = typename Kernels<S>::Vector;
   using Sc = typename Kernels<S>::Scalar;
   const tape::Tape& tp = e.tape();
@@ -295,51 +364,63 @@ template <class S> void bind(const Evaluator& e, Kernels<S>& k, bool only_missin
   const auto set = [&](V& slot, V value) {
     if (!only_missing || !slot) slot = value;
   };
-  const auto program = [&](V& slot, const tape::Program& pr, void (*fn)(const void*, S, const S*, const S*, const S*, S*)) {
+  const auto program = [&](V& slot, const tape::Program& pr,
+                           void (*fn)(const void*, S, const S*, const S*, const S*, S*)) {
     if (pr.present) set(slot, V(fn, ctx));
   };
   if (!only_missing) {
-    k.rhs = V([](const void* c, S t, const S* x, const S* p, const S* u, S* o) { static_cast<const Evaluator*>(c)->rhs(t, x, p, u, o); }, ctx);
+    k.rhs = V([](const void* c, S t, const S* x, const S* p, const S* u,
+                 S* o) { static_cast<const Evaluator*>(c)->rhs(t, x, p, u, o); },
+              ctx);
     program(k.reactions, tp.reactions, [](const void* c, S t, const S* x, const S* p, const S* u, S* o) {
       static_cast<const Evaluator*>(c)->reactions(t, x, p, u, o);
     });
-    k.kinematics = V([](const void* c, S t, const S* x, const S* p, const S* u, S* o) {
-      const auto* e = static_cast<const Evaluator*>(c);
-      e->outputs(e->tape().kinematics, t, x, p, u, o);
-    }, ctx);
-    program(k.constraint_residuals, tp.constraint_residuals, [](const void* c, S t, const S* x, const S* p, const S* u, S* o) {
-      const auto* e = static_cast<const Evaluator*>(c);
-      e->outputs(e->tape().constraint_residuals, t, x, p, u, o);
-    });
-    program(k.position_residuals, tp.position_residuals, [](const void* c, S t, const S* x, const S* p, const S* u, S* o) {
-      const auto* e = static_cast<const Evaluator*>(c);
-      e->outputs(e->tape().position_residuals, t, x, p, u, o);
-    });
-    program(k.constraint_matrix, tp.constraint_matrix, [](const void* c, S t, const S* x, const S* p, const S* u, S* o) {
-      const auto* e = static_cast<const Evaluator*>(c);
-      e->outputs(e->tape().constraint_matrix, t, x, p, u, o);
-    });
+    k.kinematics = V(
+        [](const void* c, S t, const S* x, const S* p, const S* u, S* o) {
+          const auto* e = static_cast<const Evaluator*>(c);
+          e->outputs(e->tape().kinematics, t, x, p, u, o);
+        },
+        ctx);
+    program(k.constraint_residuals, tp.constraint_residuals,
+            [](const void* c, S t, const S* x, const S* p, const S* u, S* o) {
+              const auto* e = static_cast<const Evaluator*>(c);
+              e->outputs(e->tape().constraint_residuals, t, x, p, u, o);
+            });
+    program(k.position_residuals, tp.position_residuals,
+            [](const void* c, S t, const S* x, const S* p, const S* u, S* o) {
+              const auto* e = static_cast<const Evaluator*>(c);
+              e->outputs(e->tape().position_residuals, t, x, p, u, o);
+            });
+    program(k.constraint_matrix, tp.constraint_matrix,
+            [](const void* c, S t, const S* x, const S* p, const S* u, S* o) {
+              const auto* e = static_cast<const Evaluator*>(c);
+              e->outputs(e->tape().constraint_matrix, t, x, p, u, o);
+            });
     program(k.pivots, tp.pivots, [](const void* c, S t, const S* x, const S* p, const S* u, S* o) {
       const auto* e = static_cast<const Evaluator*>(c);
       e->outputs(e->tape().pivots, t, x, p, u, o);
     });
     if (tp.kinetic_energy.present)
-      k.kinetic_energy = Sc([](const void* c, S t, const S* x, const S* p, const S* u) {
-        const auto* e = static_cast<const Evaluator*>(c);
-        return e->scalar(e->tape().kinetic_energy, t, x, p, u);
-      }, ctx);
+      k.kinetic_energy = Sc(
+          [](const void* c, S t, const S* x, const S* p, const S* u) {
+            const auto* e = static_cast<const Evaluator*>(c);
+            return e->scalar(e->tape().kinetic_energy, t, x, p, u);
+          },
+          ctx);
     if (tp.potential_energy.present)
-      k.potential_energy = Sc([](const void* c, S t, const S* x, const S* p, const S* u) {
-        const auto* e = static_cast<const Evaluator*>(c);
-        return e->scalar(e->tape().potential_energy, t, x, p, u);
-      }, ctx);
+      k.potential_energy = Sc(
+          [](const void* c, S t, const S* x, const S* p, const S* u) {
+            const auto* e = static_cast<const Evaluator*>(c);
+            return e->scalar(e->tape().potential_energy, t, x, p, u);
+          },
+          ctx);
   }
-  set(k.jacobian, V([](const void* c, S t, const S* x, const S* p, const S* u, S* o) {
-        static_cast<const Evaluator*>(c)->jacobian(t, x, p, u, o);
-      }, ctx));
-  set(k.input_jacobian, V([](const void* c, S t, const S* x, const S* p, const S* u, S* o) {
-        static_cast<const Evaluator*>(c)->input_jacobian(t, x, p, u, o);
-      }, ctx));
+  set(k.jacobian, V([](const void* c, S t, const S* x, const S* p, const S* u,
+                       S* o) { static_cast<const Evaluator*>(c)->jacobian(t, x, p, u, o); },
+                    ctx));
+  set(k.input_jacobian, V([](const void* c, S t, const S* x, const S* p, const S* u,
+                             S* o) { static_cast<const Evaluator*>(c)->input_jacobian(t, x, p, u, o); },
+                          ctx));
 }
 
 constexpr const char* kForwardMode = "forward-mode derivatives of the tape (evaluator)";
@@ -375,8 +456,8 @@ std::shared_ptr<const CompiledModel> interpreted_model(tape::Tape tp, std::strin
   return m;
 }
 
-std::shared_ptr<const CompiledModel> completed_model(std::shared_ptr<const CompiledModel> compiled, tape::Tape tp,
-                                                     std::string* error) {
+std::shared_ptr<const CompiledModel> completed_model(std::shared_ptr<const CompiledModel> compiled,
+                                                     tape::Tape tp, std::string* error) {
   const bool jac = compiled->f64.jacobian && compiled->f64.input_jacobian;
   const bool f80 = static_cast<bool>(compiled->f80.rhs);
   if (jac && f80) return compiled;

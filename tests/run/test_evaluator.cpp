@@ -2,15 +2,14 @@
 // every library model in its own formulation and the null-space one; a simulated trajectory; no
 // allocation per call; and the compile cache's code identity and damage handling (issue 11 item
 // 6, issue 13 "cache damage").
-#include <catch2/catch.hpp>
+#include <fmt/format.h>
 
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <random>
 #include <sstream>
-
-#include <fmt/format.h>
 
 #include "run/evaluator.hpp"
 #include "run/integrate.hpp"
@@ -146,13 +145,16 @@ TEST_CASE("the tape evaluator gives the compiled header's values for every libra
       check_close("kinematics", vec(A.f64.kinematics, nq), vec(B.f64.kinematics, nq), tol);
       if (B.f64.reactions) check_close("reactions", vec(A.f64.reactions, m), vec(B.f64.reactions, m), tol);
       if (B.f64.constraint_residuals)
-        check_close("constraint_residuals", vec(A.f64.constraint_residuals, m), vec(B.f64.constraint_residuals, m), tol);
+        check_close("constraint_residuals", vec(A.f64.constraint_residuals, m),
+                    vec(B.f64.constraint_residuals, m), tol);
       if (B.f64.position_residuals)
         check_close("position_residuals", vec(A.f64.position_residuals, B.n_holonomic),
                     vec(B.f64.position_residuals, B.n_holonomic), tol);
       if (B.f64.constraint_matrix)
-        check_close("constraint_matrix", vec(A.f64.constraint_matrix, m * nq), vec(B.f64.constraint_matrix, m * nq), tol);
-      if (B.f64.pivots) check_close("pivots", vec(A.f64.pivots, B.n_pivots), vec(B.f64.pivots, B.n_pivots), tol);
+        check_close("constraint_matrix", vec(A.f64.constraint_matrix, m * nq),
+                    vec(B.f64.constraint_matrix, m * nq), tol);
+      if (B.f64.pivots)
+        check_close("pivots", vec(A.f64.pivots, B.n_pivots), vec(B.f64.pivots, B.n_pivots), tol);
       if (B.f64.kinetic_energy) {
         CHECK(A.f64.kinetic_energy(t, x.data(), p.data(), u.data()) ==
               Approx(B.f64.kinetic_energy(t, x.data(), p.data(), u.data())).epsilon(tol).margin(tol));
@@ -167,7 +169,9 @@ TEST_CASE("the tape evaluator gives the compiled header's values for every libra
       const double jtol = B.analytic_jacobian ? 1e-10 : 1e-6;
       INFO("compiled jacobian: " << B.jacobian_kind);
       check_close("jacobian", vec(A.f64.jacobian, n * n), vec(B.f64.jacobian, n * n), jtol);
-      if (r > 0) check_close("input_jacobian", vec(A.f64.input_jacobian, n * r), vec(B.f64.input_jacobian, n * r), 1e-6);
+      if (r > 0)
+        check_close("input_jacobian", vec(A.f64.input_jacobian, n * r), vec(B.f64.input_jacobian, n * r),
+                    1e-6);
       // long double: the same kernels one precision up, against the compiled long double ones
       std::vector<long double> xl(x.begin(), x.end()), pl(p.begin(), p.end()), ul(u.begin(), u.end());
       std::vector<long double> fa(static_cast<std::size_t>(n)), fb(static_cast<std::size_t>(n));
@@ -195,7 +199,8 @@ TEST_CASE("a trajectory on the tape evaluator is the compiled one", "[evaluator]
     REQUIRE(sources);
     auto tp = maggi::tape::parse_tape(sources->tape, &error);
     REQUIRE(tp);
-    auto compiled = build_model(sources->header, model_name(loaded->model_path), BuildOptions::defaults(), nullptr, &error);
+    auto compiled = build_model(sources->header, model_name(loaded->model_path), BuildOptions::defaults(),
+                                nullptr, &error);
     INFO(error);
     REQUIRE(compiled);
     auto interpreted = interpreted_model(*tp, &error);
@@ -216,8 +221,8 @@ TEST_CASE("a trajectory on the tape evaluator is the compiled one", "[evaluator]
         scale = std::max(scale, std::abs(tb.row(k)[i]));
         err = std::max(err, std::abs(ta.row(k)[i] - tb.row(k)[i]));
       }
-    INFO("max |x_tape - x_compiled| = " << err << ", state scale " << scale << ", steps " << sa.steps << " vs "
-                                        << sb.steps);
+    INFO("max |x_tape - x_compiled| = " << err << ", state scale " << scale << ", steps " << sa.steps
+                                        << " vs " << sb.steps);
     CHECK(err <= 100 * rs.rtol * (1 + scale));
   }
 }
@@ -225,10 +230,12 @@ TEST_CASE("a trajectory on the tape evaluator is the compiled one", "[evaluator]
 TEST_CASE("an evaluator call allocates nothing", "[evaluator]") {
   std::string error;
   for (const char* formulation : {"", "null_space"}) {
-    auto model = interpreted_model(tape_of("models/diff_drive.yaml", maggi::HeaderOptions{formulation}), &error);
+    auto model =
+        interpreted_model(tape_of("models/diff_drive.yaml", maggi::HeaderOptions{formulation}), &error);
     REQUIRE(model);
     const int n = model->n_state, m = model->n_constraints;
-    std::vector<double> x(static_cast<std::size_t>(n), 0.1), f(static_cast<std::size_t>(n)), J(static_cast<std::size_t>(n * n)), l(static_cast<std::size_t>(m) + 1),
+    std::vector<double> x(static_cast<std::size_t>(n), 0.1), f(static_cast<std::size_t>(n)),
+        J(static_cast<std::size_t>(n * n)), l(static_cast<std::size_t>(m) + 1),
         B(std::size_t(n * model->n_inputs) + 1), u(std::size_t(model->n_inputs), 0.2);
     const auto& p = model->default_parameters;
     const auto all = [&] {
@@ -256,7 +263,8 @@ TEST_CASE("headers that differ only in comments (the scene's file name) share on
   const std::string model_line = "model: " + source_path("models/sled.yaml");
   std::string text;
   std::istringstream in(base);
-  for (std::string line; std::getline(in, line);) text += (line.rfind("model:", 0) == 0 ? model_line : line) + "\n";
+  for (std::string line; std::getline(in, line);)
+    text += (line.rfind("model:", 0) == 0 ? model_line : line) + "\n";
   std::ofstream(dir / "a.yaml") << text;
   maggi::Diagnostics diags;
   auto sc = load_scene((dir / "a.yaml").string(), diags);
@@ -271,7 +279,8 @@ TEST_CASE("headers that differ only in comments (the scene's file name) share on
   const std::string scene_a = (dir / "a.yaml").string();
   REQUIRE(a.find(scene_a) != std::string::npos);
   std::string b = a;
-  for (std::size_t at; (at = b.find(scene_a)) != std::string::npos;) b.replace(at, scene_a.size(), "/elsewhere/b.yaml");
+  for (std::size_t at; (at = b.find(scene_a)) != std::string::npos;)
+    b.replace(at, scene_a.size(), "/elsewhere/b.yaml");
   CHECK(a != b);
   CHECK(code_identity(a) == code_identity(b));
   BuildOptions opt = BuildOptions::defaults();
@@ -312,7 +321,8 @@ TEST_CASE("a damaged model.so in the cache is detected and rebuilt", "[compile_c
   const std::string good = read(so);
   REQUIRE(good.size() > 1000);
   int variant = 0;
-  for (const std::string& damage : {good.substr(0, good.size() / 2), std::string("garbage, not an ELF file\n")}) {
+  for (const std::string& damage :
+       {good.substr(0, good.size() / 2), std::string("garbage, not an ELF file\n")}) {
     // each damage in a cache of its own: a process never dlopens a path twice (glibc matches an
     // already loaded object by its name), so the damaged file must be at a path not yet loaded
     BuildOptions o = opt;
@@ -366,7 +376,8 @@ TEST_CASE("a damaged memoized header or tape is detected and derived again", "[c
   std::ofstream(tape, std::ios::trunc) << good->tape.substr(0, good->tape.size() / 2);
   again();
   CHECK(damaged.find("not a maggi-gen tape") != std::string::npos);
-  std::ofstream(tape, std::ios::trunc) << "\x7f" "ELF garbage";
+  std::ofstream(tape, std::ios::trunc) << "\x7f"
+                                          "ELF garbage";
   again();
   CHECK_FALSE(damaged.empty());
   again();

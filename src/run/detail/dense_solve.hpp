@@ -10,16 +10,22 @@
 namespace maggi::run::detail {
 
 // The real type under a scalar (double under a forward-mode dual number).
-template <class S> struct RealOf {
+template <class S>
+struct RealOf {
   using type = S;
 };
-template <class S> using real_t = typename RealOf<S>::type;
+template <class S>
+using real_t = typename RealOf<S>::type;
 
-template <class S> S quiet_nan() { return S(std::numeric_limits<real_t<S>>::quiet_NaN()); }
+template <class S>
+S quiet_nan() {
+  return S(std::numeric_limits<real_t<S>>::quiet_NaN());
+}
 
 // LDL^T of a symmetric positive definite K x K matrix (row-major, lower triangle used) in place,
 // without pivoting; false on a pivot that is not positive.
-template <class S> bool ldlt_factor(S* M, int K) {
+template <class S>
+bool ldlt_factor(S* M, int K) {
   for (int j = 0; j < K; ++j) {
     S d = M[j * K + j];
     for (int k = 0; k < j; ++k) d -= M[j * K + k] * M[j * K + k] * M[k * K + k];
@@ -34,7 +40,8 @@ template <class S> bool ldlt_factor(S* M, int K) {
   return true;
 }
 
-template <class S> void ldlt_solve(const S* M, int K, S* b) {
+template <class S>
+void ldlt_solve(const S* M, int K, S* b) {
   for (int i = 0; i < K; ++i)
     for (int k = 0; k < i; ++k) b[i] -= M[i * K + k] * b[k];
   for (int i = 0; i < K; ++i) b[i] /= M[i * K + i];
@@ -42,7 +49,8 @@ template <class S> void ldlt_solve(const S* M, int K, S* b) {
     for (int k = i + 1; k < K; ++k) b[i] -= M[k * K + i] * b[k];
 }
 
-template <class S> void poison(S* b, int K) {
+template <class S>
+void poison(S* b, int K) {
   for (int i = 0; i < K; ++i) b[i] = quiet_nan<S>();
 }
 
@@ -55,18 +63,18 @@ inline int null_space_workspace(int N, int C) {
 // templates/null_space_solve.hpp.in, null_space_solve_scaled: M (N x N, full), h (N), a (C x N),
 // gamma (C) -> qdd (N), lambda (C, when not null).
 template <class S>
-bool null_space_solve_scaled(const S* M, const S* h, const S* a, const S* gamma, S* qdd, S* lambda, int N, int C,
-                             S* ws) {
+bool null_space_solve_scaled(const S* M, const S* h, const S* a, const S* gamma, S* qdd, S* lambda, int N,
+                             int C, S* ws) {
   using R = real_t<S>;
   const int K = N - C;
-  S* W = ws;          // N x C
-  S* V = W + N * C;   // C x N
-  S* Q = V + C * N;   // N x N
-  S* p = Q + N * N;   // C
-  S* MZ = p + C;      // N x K
-  S* Mr = MZ + N * K; // K x K
-  S* z = Mr + K * K;  // K
-  S* r = z + K;       // N
+  S* W = ws;           // N x C
+  S* V = W + N * C;    // C x N
+  S* Q = V + C * N;    // N x N
+  S* p = Q + N * N;    // C
+  S* MZ = p + C;       // N x K
+  S* Mr = MZ + N * K;  // K x K
+  S* z = Mr + K * K;   // K
+  S* r = z + K;        // N
   for (int i = 0; i < N; ++i)
     for (int j = 0; j < C; ++j) W[i * C + j] = a[j * N + i];
   bool ok = true;
@@ -151,13 +159,14 @@ bool null_space_solve_scaled(const S* M, const S* h, const S* a, const S* gamma,
 // templates/null_space_solve.hpp.in, null_space_solve: the solve in the coordinates scaled by
 // d_i = sqrt(M_ii) (unit-invariant basis).
 template <class S>
-bool null_space_solve(const S* M, const S* h, const S* a, const S* gamma, S* qdd, S* lambda, int N, int C, S* ws) {
+bool null_space_solve(const S* M, const S* h, const S* a, const S* gamma, S* qdd, S* lambda, int N, int C,
+                      S* ws) {
   const int K = N - C;
   S* scaled = ws + (N * C + C * N + N * N + C + N * K + K * K + K + N);
-  S* inv_d = scaled;        // N
-  S* Ms = inv_d + N;        // N x N
-  S* hs = Ms + N * N;       // N
-  S* as = hs + N;           // C x N
+  S* inv_d = scaled;   // N
+  S* Ms = inv_d + N;   // N x N
+  S* hs = Ms + N * N;  // N
+  S* as = hs + N;      // C x N
   using std::sqrt;
   for (int i = 0; i < N; ++i) inv_d[i] = M[i * N + i] > S(0) ? S(1) / sqrt(M[i * N + i]) : S(1);
   for (int i = 0; i < N; ++i) {
