@@ -16,6 +16,8 @@ add_library(maggi_core STATIC
   derive/block_solve.cpp
   derive/maggi_equations.cpp
   derive/null_space.cpp
+  derive/simplify.cpp
+  derive/readable.cpp
   optimize/cse.cpp
   optimize/optimize.cpp
   emit/cpp_printer.cpp

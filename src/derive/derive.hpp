@@ -24,10 +24,12 @@ struct Assignment {
 // Where an emitted expression divides by something that can vanish (a pivot of the solve of a).
 struct SingularSet {
   std::string what;     // e.g. "pivot of the dependent velocity y'"
-  GiNaC::ex expression;  // vanishes on the singular set
-  // Where, in the coordinates when the factors are that simple ("phi = pi/2 + k pi"), else
-  // "EXPR = 0".
+  GiNaC::ex expression;  // vanishes on the singular set: simplest_pivot(full), equal to it
+  GiNaC::ex full;        // as the solve of a formed it (empty until derive has simplified it)
+  // Where, stated once and at most kMaxWhere characters: each factor that can vanish, solved in
+  // the coordinate when that simple ("phi = pi/2 + k pi"), else "FACTOR = 0".
   std::string where() const;
+  static constexpr size_t kMaxWhere = 160;
 };
 
 struct MaggiSystem {
@@ -50,6 +52,7 @@ struct MaggiSystem {
   GiNaC::ex V;                // potential energy V(q,t) already in Q; the energy is T + V
   GiNaC::matrix rows;              // (m x n) the constraint rows a^k_i as the model gives them (Eq. 4)
   std::vector<GiNaC::ex> offsets;  // (m) their a^k_{n+1}
+  std::vector<std::string> constraint_names;  // (m) the rows' names in the model ("" where unnamed)
   std::vector<int> holonomic_rows;            // which rows come from f(q,t) = 0 (in row order)
   std::vector<GiNaC::ex> position_residual;   // f_k(q,t) of those rows: drift at position level
   GiNaC::matrix a;            // (n x n) rows 1..m the constraints, m+1..n the completion (Eq. 19)
@@ -90,7 +93,38 @@ struct MaggiSystem {
   std::vector<GiNaC::ex> I_closed;         // (n) I_k = Sum_i A^i_k E_i (Eq. 33), in q, q'', ... (before kinematics)
 };
 
-std::optional<MaggiSystem> derive(const ModelSpec& spec, Diagnostics& diags);
+struct DeriveOptions {
+  // Trigonometric identities and common factors on the named steps where they lower the operation
+  // count (simplify_steps); off only to measure what it saves.
+  bool simplify = true;
+};
+
+std::optional<MaggiSystem> derive(const ModelSpec& spec, Diagnostics& diags, const DeriveOptions& options = {});
+
+// The name of row j's reaction: lambda_NAME for a named row (lambda_front), else lambda_{j+1}.
+// The header's reaction_names, the CSV columns and the LaTeX use it.
+std::string reaction_name(const MaggiSystem& sys, int j);
+
+// What a person reads, for any n (issue 14): the kinematics (Eq. 20), Maggi's equations (35b) and
+// the reactions (50) written with named intermediate quantities. A step is written out where it is
+// used when it is short (or short enough and used once); the others become definitions z_j. Every
+// expression is the kernels' own (the same steps), simplified by simplify_for_reading.
+struct ReadableEquations {
+  std::vector<Assignment> defs;       // z_j = ..., dependencies first (lhs named z_1, z_2, ...)
+  std::vector<GiNaC::ex> qd;          // (n) q'_i; a q' symbol in the other expressions stands for this
+  std::vector<GiNaC::ex> maggi;       // (k) sum_b Mbar_ab wdot_b - f_a, = 0 (Eq. 35b)
+  std::vector<GiNaC::ex> reactions;   // (m) lambda_j = lambda0_j + lambda_w_j wdot (Eq. 50)
+};
+ReadableEquations readable_equations(const MaggiSystem& sys);
+
+// sin^2 + cos^2 = 1 (either way round), 2 sin u cos u = sin 2u and common factors, on numerator and
+// denominator, kept only where the result is shorter: for display. keep_sum: a sum stays a sum (the
+// identities only), for equations whose terms are read one by one.
+GiNaC::ex simplify_for_reading(const GiNaC::ex& e, bool keep_sum = false);
+
+// A singular set's expression in its simplest form: factored, in the trig normal form that factors
+// shortest (the snakeboard's four-term pivot is -2 l cos^2 phi). Vanishes exactly where e does.
+GiNaC::ex simplest_pivot(const GiNaC::ex& e);
 
 // Substitute the steps back (last to first) so e is in model symbols only.
 GiNaC::ex inline_steps(const GiNaC::ex& e, const std::vector<Assignment>& steps);

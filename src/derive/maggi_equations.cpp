@@ -7,6 +7,7 @@
 #include "derive/detail/expr_utils.hpp"
 #include "derive/detail/null_space.hpp"
 #include "derive/detail/quasi_velocity_matrix.hpp"
+#include "derive/detail/simplify.hpp"
 #include "derive/detail/steps.hpp"
 
 namespace maggi {
@@ -174,7 +175,12 @@ void jacobian(MaggiSystem& S, StepBuilder& sb) {
 
 }  // namespace
 
-std::optional<MaggiSystem> derive(const ModelSpec& spec, Diagnostics& d) {
+std::string reaction_name(const MaggiSystem& sys, int j) {
+  const std::string& name = j < static_cast<int>(sys.constraint_names.size()) ? sys.constraint_names[j] : std::string();
+  return name.empty() ? fmt::format("lambda_{}", j + 1) : "lambda_" + name;
+}
+
+std::optional<MaggiSystem> derive(const ModelSpec& spec, Diagnostics& d, const DeriveOptions& options) {
   MaggiSystem S;
   // T, Q and the velocity-form constraint rows from bodies, forces and constraints (Eqs. 4, 11, 12).
   auto as = detail::assemble(spec, d);
@@ -232,13 +238,19 @@ std::optional<MaggiSystem> derive(const ModelSpec& spec, Diagnostics& d) {
   for (const auto& name : S.speed_names) S.wd.push_back(symbol(name + "_dot_"));
   S.rows = qv->rows;
   S.offsets = qv->offsets;
+  for (const auto& c : as->constraints) S.constraint_names.push_back(c.name);
   for (int j = 0; j < S.m; ++j) {
     if (as->constraints[j].origin != detail::VelocityConstraint::Origin::holonomic) continue;
     S.holonomic_rows.push_back(j);
     S.position_residual.push_back(as->constraints[j].position);
   }
+  auto simplest_singular_sets = [&S] {
+    for (auto& s : S.singular)
+      if (s.full.is_zero()) s.full = s.expression, s.expression = simplest_pivot(s.expression);
+  };
   if (S.formulation == Formulation::null_space) {
     detail::null_space_equations(S, p);
+    simplest_singular_sets();
     return S;
   }
 
@@ -337,6 +349,8 @@ std::optional<MaggiSystem> derive(const ModelSpec& spec, Diagnostics& d) {
   }
   sb.substitute_stale_aliases();
   S.qd_alias = sb.alias();
+  if (options.simplify) detail::simplify_steps(S);
+  simplest_singular_sets();
 
   if (n <= kClosedFormMaxN) {
     auto closed = [&](const ex& e) { return trig_normalize(inline_steps(e.subs(sb.alias()), S.steps).subs(sb.alias())); };

@@ -223,32 +223,37 @@ namespace maggi {
 using namespace GiNaC;
 
 // Each factor of the pivot that vanishes somewhere: cos(u) at u = pi/2 + k pi, sin(u) at u = k pi;
-// a number is no set at all. Anything else is reported as the equation EXPR = 0.
+// a number or a negative power is no set at all; anything else is the equation FACTOR = 0. Past
+// kMaxWhere characters the text is cut (the full expression is in --stats).
 std::string SingularSet::where() const {
   std::vector<std::string> parts;
-  bool simple = true;
   auto factor = [&](const ex& f) {
+    if (is_a<numeric>(f)) return;
+    if (is_a<power>(f) && is_a<numeric>(f.op(1)) && ex_to<numeric>(f.op(1)).is_negative()) return;
     const bool pow_n = is_a<power>(f) && is_a<numeric>(f.op(1)) && ex_to<numeric>(f.op(1)).is_pos_integer();
     const ex b = pow_n ? f.op(0) : f;
     if (is_a<numeric>(b)) return;
+    std::ostringstream os;
     if (is_a<function>(b) && b.nops() == 1 && is_a<symbol>(b.op(0))) {
-      std::ostringstream os;
       os << b.op(0);
       const std::string fn = ex_to<function>(b).get_name();
       if (fn == "cos") return parts.push_back(os.str() + " = pi/2 + k pi");
       if (fn == "sin") return parts.push_back(os.str() + " = k pi");
+      os.str("");
     }
-    simple = false;
+    os << b << " = 0";
+    parts.push_back(os.str());
   };
   if (is_a<mul>(expression))
     for (size_t i = 0; i < expression.nops(); ++i) factor(expression.op(i));
   else
     factor(expression);
-  std::ostringstream os;
-  os << expression << " = 0";
-  if (!simple || parts.empty()) return os.str();
+  if (parts.empty()) return "nowhere (the pivot is a nonzero constant)";
   std::string s;
   for (size_t i = 0; i < parts.size(); ++i) s += (i ? " or " : "") + parts[i];
+  if (s.size() > kMaxWhere)
+    s = fmt::format("{}... ({} operations; the full expression is in --stats)", s.substr(0, kMaxWhere - 40),
+                    count_ops(expression));
   return s;
 }
 

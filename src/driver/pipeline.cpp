@@ -69,6 +69,32 @@ bool depends_on_configuration(const SingularSet& s, const MaggiSystem& sys) {
   return false;
 }
 
+std::string json_string(const std::string& v) {
+  std::string o = "\"";
+  for (char c : v) {
+    if (c == '"' || c == '\\') o += '\\';
+    if (c == '\n') {
+      o += "\\n";
+      continue;
+    }
+    o += c;
+  }
+  return o + "\"";
+}
+
+// Each singular set with its full expression (the summary and the header state the short form).
+std::string singular_json(const MaggiSystem& sys) {
+  std::string s;
+  for (const auto& set : sys.singular) {
+    std::ostringstream simplest, full;
+    simplest << set.expression;
+    full << (set.full.is_zero() ? set.expression : set.full);
+    s += fmt::format("{}{{\"what\": {}, \"where\": {}, \"expression\": {}, \"full_expression\": {}}}", s.empty() ? "" : ", ",
+                     json_string(set.what), json_string(set.where()), json_string(simplest.str()), json_string(full.str()));
+  }
+  return s;
+}
+
 // Derive in the formulation asked for; "auto" derives the model's own and falls back to the null
 // space when that one has a singular set in the configuration (issue 6: no 0/0 where users simulate).
 std::optional<MaggiSystem> derive_as(ModelSpec& spec, const std::string& formulation, Diagnostics& diags) {
@@ -186,14 +212,14 @@ int run_pipeline(const Options& opt, std::ostream& out, Diagnostics& diags) {
     }
     if (sys->singular.empty()) out << "  singular sets: none\n";
     for (const auto& s : sys->singular)
-      out << "  singular set: " << s.what << " " << s.expression << " vanishes at " << s.where() << "\n";
+      out << "  singular set: " << s.what << ": " << s.where() << "\n";
     if (!sys->maggi_closed.empty()) {
       out << "  kinematics (20):\n";
       for (int i = 0; i < sys->n; ++i) out << "    " << qn[i] << "' = " << plain(sys->qd_closed[i], *sys) << "\n";
       out << "  Maggi's equations (35b):\n";
       for (const auto& e : sys->maggi_closed) out << "    0 = " << plain(e, *sys) << "\n";
       if (sys->m > 0) out << "  reactions (50):\n";
-      for (int j = 0; j < sys->m; ++j) out << fmt::format("    lambda_{} = ", j + 1) << plain(sys->reaction_closed[j], *sys) << "\n";
+      for (int j = 0; j < sys->m; ++j) out << "    " << reaction_name(*sys, j) << " = " << plain(sys->reaction_closed[j], *sys) << "\n";
     }
   };
   if (opt.stop_after == Stage::derive) {
@@ -247,11 +273,11 @@ int run_pipeline(const Options& opt, std::ostream& out, Diagnostics& diags) {
     std::string json = fmt::format(
         "{{\"model\": \"{}\", \"n\": {}, \"m\": {}, \"parse_s\": {:.6f}, \"derive_s\": {:.6f}, \"optimize_s\": {:.6f}, "
         "\"emit_s\": {:.6f}, \"total_s\": {:.6f}, \"ops_after_cse\": {}, \"ops_reactions\": {}, \"ops_all_kernels\": {}, "
-        "\"peak_rss_bytes\": {}, \"strategy\": \"{}\", \"scene\": \"{}\"}}\n",
+        "\"peak_rss_bytes\": {}, \"strategy\": \"{}\", \"scene\": \"{}\", \"singular_sets\": [{}]}}\n",
         sys->name, sys->n, sys->m, t_parse, t_derive, t_opt, t_emit, total, ks.rhs.ops, ks.reactions.ops,
         ks.rhs.ops + ks.reactions.ops + ks.kinematics.ops + ks.kinetic_energy.ops + ks.constraint_residuals.ops +
             ks.jacobian.ops,
-        peak_rss_bytes(), sys->strategy, opt.scene);
+        peak_rss_bytes(), sys->strategy, opt.scene, singular_json(*sys));
     std::string err;
     if (!write_atomically(opt.stats, json, err)) {
       diags.error({opt.stats, 0, 0}, err);

@@ -68,7 +68,7 @@ class HeaderWriter {
     std::vector<std::string> pn, in, rn;
     for (const auto& p : spec_.parameters) pn.push_back(p.name);
     for (const auto& u : spec_.inputs) in.push_back(u.name);
-    for (int j = 0; j < sys_.m; ++j) rn.push_back(fmt::format("lambda_{}", j + 1));
+    for (int j = 0; j < sys_.m; ++j) rn.push_back(reaction_name(sys_, j));
     s += quoted_array("parameter_names", "n_parameters", pn);
     std::vector<std::string> defaults;
     for (const auto& p : spec_.parameters) defaults.push_back(literal(p));
@@ -84,7 +84,11 @@ class HeaderWriter {
                      hr.empty() ? std::string("{};\n") : "{{" + join(hr, ", ") + "}};\n");
     s += "// Where this formulation divides by a quantity that can vanish: pivots gives them, in this order.\n";
     std::vector<std::string> pv;
-    for (const auto& p : sys_.singular) pv.push_back(fmt::format("{} ({})", cpp_.print(p.expression), p.what));
+    for (const auto& p : sys_.singular) {
+      std::string e = cpp_.print(p.expression);  // the simplest form, which pivots() evaluates
+      if (e.size() > SingularSet::kMaxWhere) e = e.substr(0, SingularSet::kMaxWhere - 40) + "...";
+      pv.push_back(fmt::format("{} ({})", e, p.what));
+    }
     s += fmt::format("inline constexpr int n_pivots = {};\n", pv.size());
     s += quoted_array("pivot_names", "n_pivots", pv);
     s += "\n// Build the structs from arrays in parameter_names / input_names order (for runtimes and sweeps).\n";
@@ -488,10 +492,7 @@ std::string emit_header(const ModelSpec& spec, const MaggiSystem& sys, const Ker
   const auto ops_or = [](bool built, const Kernel& k) { return built ? std::to_string(k.ops) : std::string("(not emitted)"); };
   HeaderWriter w(spec, sys, static_cast<size_t>(std::max(split_at, 1)));
   std::vector<std::string> singular;
-  for (const auto& s : sys.singular) {
-    CppPrinter p([](const symbol& x) { return x.get_name(); });
-    singular.push_back(fmt::format("{} {} vanishes at {}", s.what, p.print(s.expression), s.where()));
-  }
+  for (const auto& s : sys.singular) singular.push_back(fmt::format("{}: {}", s.what, s.where()));
   std::map<std::string, std::string> v = {
       {"TITLE", fmt::format("{}: equations of motion and constraint reactions", spec.name)},
       {"VERSION", kVersion},

@@ -1,6 +1,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 
 #include <regex>
 #include <set>
@@ -32,30 +33,49 @@ std::string function_name(const ex& e) {
 }
 }  // namespace
 
-std::string tex_name(const std::string& name) {
+namespace {
+const std::set<std::string>& greek_letters() {
   static const std::set<std::string> greek = {
       "alpha", "beta",  "gamma", "delta", "epsilon", "zeta",  "eta",   "theta", "iota",  "kappa",   "lambda",
       "mu",    "nu",    "xi",    "pi",    "rho",     "sigma", "tau",   "upsilon", "phi", "chi",     "psi",
       "omega", "Gamma", "Delta", "Theta", "Lambda",  "Xi",    "Pi",    "Sigma", "Upsilon", "Phi", "Psi", "Omega"};
-  static const std::regex parts("([A-Za-z]+?)_?([0-9]+|_[A-Za-z0-9_]+)?");
+  return greek;
+}
+// One part of a name: a Greek letter name, one letter, a number, or a word (upright when it is a
+// label such as "front" in a subscript, italic when it is the base of a name).
+std::string tex_part(const std::string& p, bool subscript) {
+  if (greek_letters().count(p)) return "\\" + p;
+  if (p.size() == 1 || std::all_of(p.begin(), p.end(), [](char c) { return c >= '0' && c <= '9'; })) return p;
+  return (subscript ? "\\mathrm{" : "\\mathit{") + p + "}";
+}
+}  // namespace
+
+std::string tex_name(const std::string& name) {
+  // name = base [digits] [_part]...: the base a Greek letter or a word, the rest one subscript with
+  // its parts separated by commas (tau_psi -> \tau_{\psi}, theta_1 -> \theta_{1}, a_b_c -> a_{b,c}); a base
+  // like phiR or th0 (a Greek letter or word, then capitals or digits) reads phi_R, th_0.
+  static const std::regex lead("([A-Za-z]*?[A-Za-z])([A-Z]+|[0-9]+)?");
+  std::vector<std::string> parts;
+  size_t start = 0;
+  for (size_t i = 0; i <= name.size(); ++i)
+    if (i == name.size() || name[i] == '_') {
+      if (i > start) parts.push_back(name.substr(start, i - start));
+      start = i + 1;
+    }
+  if (parts.empty()) return name;
+  std::string base = parts[0];
+  std::vector<std::string> sub;
   std::smatch mt;
-  std::string base = name, sub;
-  if (std::regex_match(name, mt, parts)) {
+  if (std::regex_match(parts[0], mt, lead) && mt[2].matched && (mt[1].length() > 1 || std::isdigit(static_cast<unsigned char>(mt.str(2)[0])))) {
     base = mt[1];
-    sub = mt[2];
-    if (!sub.empty() && sub[0] == '_') sub.erase(0, 1);
+    sub.push_back(mt[2]);
   }
-  auto texbase = [&](const std::string& b) {
-    if (greek.count(b)) return "\\" + b;
-    if (b.size() == 1) return b;
-    return "\\mathit{" + b + "}";
-  };
-  std::string s = texbase(base);
-  if (!sub.empty()) {
-    std::string texsub = std::regex_replace(sub, std::regex("_"), "\\_");
-    s += "_{" + texsub + "}";
-  }
-  return s;
+  for (size_t i = 1; i < parts.size(); ++i) sub.push_back(parts[i]);
+  std::string s = tex_part(base, false);
+  if (sub.empty()) return s;
+  s += "_{";
+  for (size_t i = 0; i < sub.size(); ++i) s += (i ? "," : "") + tex_part(sub[i], true);
+  return s + "}";
 }
 
 std::string LatexPrinter::product(const ex& e, int prec) const {
@@ -71,6 +91,8 @@ std::string LatexPrinter::product(const ex& e, int prec) const {
       num.push_back(print(f, kProduct));
     }
   }
+  // functions last: m s \ddot{\phi} \sin\phi, not m s \sin\phi \ddot{\phi} (which reads as sin(phi phi''))
+  std::stable_partition(num.begin(), num.end(), [](const std::string& f) { return f.rfind("\\sin", 0) != 0 && f.rfind("\\cos", 0) != 0 && f.rfind("\\tan", 0) != 0 && f.rfind("\\exp", 0) != 0 && f.rfind("\\log", 0) != 0; });
   bool neg = coeff.is_negative();
   numeric c = abs(coeff);
   if (c.numer() != 1) num.insert(num.begin(), num_str(c.numer()));

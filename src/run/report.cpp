@@ -44,8 +44,12 @@ Columns output_columns(const Problem& pb, const Trajectory<double>& tr, const Ou
   if (what.state) c.names.insert(c.names.end(), m.state_names.begin(), m.state_names.end());
   if (what.reactions) c.names.insert(c.names.end(), m.reaction_names.begin(), m.reaction_names.end());
   if (what.energy) c.names.push_back("energy");
+  // residual_NAME beside lambda_NAME: the constraint's name from the header's reaction_names
   if (what.residuals)
-    for (int i = 0; i < m.n_constraints; ++i) c.names.push_back(fmt::format("residual_{}", i + 1));
+    for (int i = 0; i < m.n_constraints; ++i) {
+      const std::string& rn = m.reaction_names[std::size_t(i)];
+      c.names.push_back(rn.rfind("lambda_", 0) == 0 ? "residual_" + rn.substr(7) : fmt::format("residual_{}", i + 1));
+    }
   const std::size_t nr = tr.t.size();
   c.values.reserve(nr * c.names.size());
   std::vector<double> u = pb.u, buf(std::size_t(std::max(m.n_constraints, 1))), work(buf.size());
@@ -168,46 +172,169 @@ bool write_csv(const std::string& path, const Columns& c) {
   return write_text(path, s);
 }
 
+namespace {
+
+// What a panel shows of a column: energy as relative drift, residuals as magnitudes on a log scale,
+// the rest as they are.
+enum class Scale { linear, drift, log };
+
+struct Panel {
+  std::string label;  // the quantity, as the y-axis label
+  Scale scale = Scale::linear;
+  std::vector<double> y;
+};
+
+Panel panel_for(const Columns& c, std::size_t j) {
+  Panel p;
+  const std::string& name = c.names[j];
+  const std::size_t nr = c.rows();
+  p.y.resize(nr);
+  for (std::size_t r = 0; r < nr; ++r) p.y[r] = c.at(r, j);
+  if (name == "energy" && nr > 0 && std::isfinite(p.y[0])) {
+    // (E - E0)/|E0|: a conservative run's energy is a flat line at any absolute scale
+    const double e0 = p.y[0], scale = std::abs(e0) > 0 ? std::abs(e0) : 1.0;
+    for (double& v : p.y) v = (v - e0) / scale;
+    p.label = std::abs(e0) > 0 ? "(E - E0)/|E0|" : "E - E0";
+    p.scale = Scale::drift;
+  } else if (name.rfind("residual", 0) == 0) {
+    for (double& v : p.y) v = std::abs(v);
+    p.label = "|" + name + "|";
+    p.scale = Scale::log;
+  } else {
+    p.label = name;
+  }
+  return p;
+}
+
+std::string polyline(const std::vector<std::pair<double, double>>& pts, const char* colour) {
+  std::string s;
+  for (const auto& [x, y] : pts) s += fmt::format("{:.2f},{:.2f} ", x, y);
+  return fmt::format("<polyline fill=\"none\" stroke=\"{}\" stroke-width=\"1.5\" points=\"{}\"/>\n", colour, s);
+}
+
+// Decades covering the positive finite values of y (a residual of exactly 0 sits on the floor).
+std::pair<double, double> decades(const std::vector<double>& y) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (double v : y)
+    if (v > 0 && std::isfinite(v)) lo = std::min(lo, std::log10(v)), hi = std::max(hi, std::log10(v));
+  if (!(hi >= lo)) return {-17, -16};
+  lo = std::floor(std::max(lo, -20.0));
+  hi = std::max(std::ceil(hi), lo + 1);
+  return {lo, hi};
+}
+
+// The x-y path of a planar position (columns x and y), equal scales on both axes.
+std::string path_panel(const Columns& c, std::size_t jx, std::size_t jy, double left, double top, double size) {
+  double xlo = std::numeric_limits<double>::infinity(), xhi = -xlo, ylo = xlo, yhi = -xlo;
+  for (std::size_t r = 0; r < c.rows(); ++r) {
+    const double x = c.at(r, jx), y = c.at(r, jy);
+    if (!std::isfinite(x) || !std::isfinite(y)) continue;
+    xlo = std::min(xlo, x), xhi = std::max(xhi, x), ylo = std::min(ylo, y), yhi = std::max(yhi, y);
+  }
+  if (!(xhi >= xlo)) xlo = ylo = 0, xhi = yhi = 1;
+  double span = std::max({xhi - xlo, yhi - ylo, 1e-12});
+  span *= 1.05;
+  const double cx = (xlo + xhi) / 2, cy = (ylo + yhi) / 2;
+  xlo = cx - span / 2, xhi = cx + span / 2, ylo = cy - span / 2, yhi = cy + span / 2;
+  const auto X = [&](double v) { return left + (v - xlo) / span * size; };
+  const auto Y = [&](double v) { return top + size - (v - ylo) / span * size; };
+  std::string s = fmt::format("<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"#999\"/>\n",
+                              left, top, size, size);
+  for (double t : nice_ticks(xlo, xhi, 5)) {
+    s += fmt::format("<line x1=\"{0}\" x2=\"{0}\" y1=\"{1}\" y2=\"{2}\" stroke=\"#eee\"/>\n", X(t), top, top + size);
+    s += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{:g}</text>\n", X(t), top + size + 14, t);
+  }
+  for (double t : nice_ticks(ylo, yhi, 5)) {
+    s += fmt::format("<line x1=\"{0}\" x2=\"{1}\" y1=\"{2}\" y2=\"{2}\" stroke=\"#eee\"/>\n", left, left + size, Y(t));
+    s += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"end\">{:g}</text>\n", left - 6, Y(t) + 4, t);
+  }
+  std::vector<std::pair<double, double>> pts;
+  for (std::size_t r = 0; r < c.rows(); ++r)
+    if (std::isfinite(c.at(r, jx)) && std::isfinite(c.at(r, jy))) pts.emplace_back(X(c.at(r, jx)), Y(c.at(r, jy)));
+  s += polyline(pts, kPalette[0]);
+  if (!pts.empty())
+    s += fmt::format("<circle cx=\"{:.2f}\" cy=\"{:.2f}\" r=\"3.5\" fill=\"{}\"/><text x=\"{:.2f}\" y=\"{:.2f}\" fill=\"#555\">start</text>\n",
+                     pts.front().first, pts.front().second, kPalette[2], pts.front().first + 6, pts.front().second - 6);
+  s += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"middle\" font-size=\"12\">x</text>\n", left + size / 2, top + size + 30);
+  s += fmt::format("<text transform=\"translate({},{}) rotate(-90)\" text-anchor=\"middle\" font-size=\"12\">y</text>\n",
+                   left - 50, top + size / 2);
+  s += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"middle\" font-size=\"12\">path in the plane (y against x)</text>\n",
+                   left + size / 2, top - 8);
+  return s;
+}
+
+}  // namespace
+
 bool write_time_plot(const std::string& path, const Columns& c, const std::string& title) {
   const std::size_t np = c.names.size() - 1, nr = c.rows();
-  const double W = 720, left = 90, right = 20, ph = 90, gap = 28, top = 40;
-  const double H = top + double(np) * (ph + gap) + 30;
+  const double W = 760, left = 110, right = 20, ph = 90, gap = 34, top = 40;
+  // a planar position: the x-y path above the time panels
+  std::size_t jx = 0, jy = 0;
+  for (std::size_t j = 1; j < c.names.size(); ++j) {
+    if (c.names[j] == "x") jx = j;
+    if (c.names[j] == "y") jy = j;
+  }
+  const bool planar = jx > 0 && jy > 0;
+  const double path_size = 320, path_h = planar ? path_size + 70 : 0;
+  const double H = top + path_h + double(np) * (ph + gap) + 30;
   const double pw = W - left - right;
   std::string s = svg_open(W, H);
   s += fmt::format("<text x=\"{}\" y=\"22\" font-size=\"14\" text-anchor=\"middle\">{}</text>\n", W / 2,
                    xml_escape(title));
+  if (planar) s += path_panel(c, jx, jy, left + (pw - path_size) / 2, top + 20, path_size);
   const double t0 = nr ? c.at(0, 0) : 0, t1 = nr ? c.at(nr - 1, 0) : 1;
   const auto X = [&](double t) { return left + (t1 > t0 ? (t - t0) / (t1 - t0) : 0) * pw; };
+  const double panels_top = top + path_h;
   for (std::size_t j = 1; j <= np; ++j) {
-    const double y0 = top + double(j - 1) * (ph + gap);
-    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    for (std::size_t r = 0; r < nr; ++r) {
-      const double v = c.at(r, j);
-      if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
-    }
-    if (!(hi >= lo)) lo = 0, hi = 1;
-    if (hi - lo <= 1e-300 + 1e-12 * std::abs(hi)) lo -= 0.5 * (1 + std::abs(lo)) * 1e-9, hi += 0.5 * (1 + std::abs(hi)) * 1e-9;
-    const auto Y = [&](double v) { return y0 + ph - (v - lo) / (hi - lo) * ph; };
+    const double y0 = panels_top + double(j - 1) * (ph + gap);
+    const Panel p = panel_for(c, j);
     s += fmt::format("<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"#999\"/>\n",
                      left, y0, pw, ph);
-    s += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"end\" font-size=\"12\">{}</text>\n", left - 8,
-                     y0 + ph / 2 + 4, xml_escape(c.names[j]));
-    s += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"end\" fill=\"#555\">{:.4g}</text>\n", left - 8,
-                     y0 + 10, hi);
-    s += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"end\" fill=\"#555\">{:.4g}</text>\n", left - 8,
-                     y0 + ph, lo);
-    std::string pts;
-    for (std::size_t r = 0; r < nr; ++r)
-      if (std::isfinite(c.at(r, j))) pts += fmt::format("{:.2f},{:.2f} ", X(c.at(r, 0)), Y(c.at(r, j)));
-    s += fmt::format("<polyline fill=\"none\" stroke=\"{}\" stroke-width=\"1.5\" points=\"{}\"/>\n",
-                     kPalette[(j - 1) % 8], pts);
+    s += fmt::format("<text transform=\"translate({},{}) rotate(-90)\" text-anchor=\"middle\" font-size=\"12\">{}</text>\n",
+                     left - 62, y0 + ph / 2, xml_escape(p.label));
+    std::vector<std::pair<double, double>> pts;
+    if (p.scale == Scale::log) {
+      const auto [lo, hi] = decades(p.y);
+      const auto Y = [&](double v) {
+        const double l = v > 0 ? std::clamp(std::log10(v), lo, hi) : lo;
+        return y0 + ph - (l - lo) / (hi - lo) * ph;
+      };
+      const int step = hi - lo > 8 ? 4 : hi - lo > 4 ? 2 : 1;
+      for (double e = lo; e <= hi; e += step) {
+        s += fmt::format("<line x1=\"{0}\" x2=\"{1}\" y1=\"{2}\" y2=\"{2}\" stroke=\"#eee\"/>\n", left, left + pw, Y(std::pow(10.0, e)));
+        s += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"end\" fill=\"#555\">1e{:g}</text>\n", left - 6,
+                         Y(std::pow(10.0, e)) + 4, e);
+      }
+      for (std::size_t r = 0; r < nr; ++r)
+        if (!std::isnan(p.y[r])) pts.emplace_back(X(c.at(r, 0)), Y(p.y[r]));
+    } else {
+      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+      for (double v : p.y)
+        if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+      if (!(hi >= lo)) lo = 0, hi = 1;
+      // a flat line (a conserved energy drifting by rounding only) gets a scale around it, labelled
+      const double tiny = p.scale == Scale::drift ? 1e-15 : 1e-300 + 1e-12 * std::max(std::abs(lo), std::abs(hi));
+      if (hi - lo <= tiny) {
+        const double pad = p.scale == Scale::drift ? 1e-15 : 0.5 * (1 + std::abs(hi)) * 1e-9;
+        lo -= pad, hi += pad;
+      }
+      const auto Y = [&](double v) { return y0 + ph - (v - lo) / (hi - lo) * ph; };
+      for (double v : nice_ticks(lo, hi, 3)) {
+        s += fmt::format("<line x1=\"{0}\" x2=\"{1}\" y1=\"{2}\" y2=\"{2}\" stroke=\"#eee\"/>\n", left, left + pw, Y(v));
+        s += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"end\" fill=\"#555\">{}</text>\n", left - 6, Y(v) + 4,
+                         p.scale == Scale::drift && v != 0 ? fmt::format("{:.1e}", v) : fmt::format("{:.4g}", v));
+      }
+      for (std::size_t r = 0; r < nr; ++r)
+        if (std::isfinite(p.y[r])) pts.emplace_back(X(c.at(r, 0)), Y(p.y[r]));
+    }
+    s += polyline(pts, kPalette[(j - 1) % 8]);
   }
-  const double yb = top + double(np) * (ph + gap) - gap;
+  const double yb = panels_top + double(np) * (ph + gap) - gap;
   for (double t : nice_ticks(t0, t1, 8)) {
     s += fmt::format("<line x1=\"{0}\" x2=\"{0}\" y1=\"{1}\" y2=\"{2}\" stroke=\"#999\"/>\n", X(t), yb, yb + 4);
     s += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{:g}</text>\n", X(t), yb + 16, t);
   }
-  s += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">t</text>\n", left + pw / 2, yb + 28);
+  s += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"middle\" font-size=\"12\">t</text>\n", left + pw / 2, yb + 28);
   s += "</svg>\n";
   return write_text(path, s);
 }

@@ -16,7 +16,8 @@ void constraint_residuals(const Problem& pb, S t, const S* x, const S* p, const 
 // T + V.
 template <class S> S energy(const Problem& pb, S t, const S* x, const S* p, const S* u);
 
-// Table of outputs on the grid: t, the states, reactions, energy (T + V), residual_1..m (above).
+// Table of outputs on the grid: t, the states, the reactions (reaction_names), energy (T + V), the
+// residuals (above) named residual_NAME after lambda_NAME (residual_1..m for unnamed rows).
 struct Columns {
   std::vector<std::string> names;
   std::vector<double> values;  // (rows x names.size()), row-major
@@ -43,7 +44,9 @@ template <class S> ResidualMaxima residual_maxima(const Problem& pb, const Traje
 template <class S> double max_residual(const Problem& pb, const Trajectory<S>& tr);
 
 bool write_csv(const std::string& path, const Columns& c);
-// One panel per column (t excluded) against t.
+// One panel per column (t excluded) against t, labelled with its name: energy as the relative drift
+// (E - E0)/|E0|, residuals as magnitudes on a log scale; above them the x-y path when the columns
+// include x and y (a planar position).
 bool write_time_plot(const std::string& path, const Columns& c, const std::string& title);
 
 struct Series {
