@@ -5,7 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(g++ cmake ninja-build pkg-config libginac-dev libcln-dev libeigen3-dev libfmt-dev catch2
-          libyaml-cpp-dev libcli11-dev libboost-dev libsundials-dev texlive-latex-base)
+          libyaml-cpp-dev libcli11-dev libboost-dev libsundials-dev texlive-latex-base poppler-utils)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -13,8 +13,8 @@ function(maggi_add_test name)
 endfunction()
 
 maggi_add_test(test_parse parse/test_invalid_models.cpp parse/test_expressions.cpp)
-maggi_add_test(test_derive derive/test_sled_symbolic.cpp derive/test_assemble.cpp)
-maggi_add_test(test_emit emit/test_printers.cpp)
+maggi_add_test(test_derive derive/test_sled_symbolic.cpp derive/test_assemble.cpp derive/test_readable.cpp)
+maggi_add_test(test_emit emit/test_printers.cpp emit/test_latex.cpp)
 
 # Emit headers at build time with the CLI itself, then compile a test against them.
 set(MAGGI_GENERATED_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
@@ -73,6 +73,10 @@ target_link_libraries(test_generated PRIVATE maggi_emitted_models)
 # CLI-level checks: nothing half-written on error; the LaTeX document compiles.
 add_test(NAME cli_errors_leave_no_output
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/errors_leave_no_output.sh $<TARGET_FILE:maggi-gen> ${PROJECT_SOURCE_DIR})
+add_test(NAME simplify_never_worse
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/simplify_never_worse.sh $<TARGET_FILE:maggi-gen> ${PROJECT_SOURCE_DIR})
+add_test(NAME latex_sled_golden
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/latex_golden.sh $<TARGET_FILE:maggi-gen> ${PROJECT_SOURCE_DIR})
 if(PDFLATEX)
   add_test(NAME latex_document_compiles
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/latex_compiles.sh $<TARGET_FILE:maggi-gen> ${PROJECT_SOURCE_DIR} ${PDFLATEX})

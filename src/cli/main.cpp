@@ -31,6 +31,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"parse", "derive", "optimize", "emit"}));
   app.add_option("--stats", opt.stats, "write timings, operation counts and peak memory as JSON here");
   app.add_flag("-q,--quiet", opt.quiet, "no summary on stdout");
+  app.add_flag("--no-simplify", opt.no_simplify,
+               "skip the trigonometric and common-factor simplification of the derivation (to measure what it saves)");
   app.add_option("--scene", opt.scene,
                  "specialize to a scene: only its effects, its outputs, its fixed parameters folded in");
   app.add_option("--split-at", opt.split_at,

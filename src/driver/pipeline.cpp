@@ -97,16 +97,17 @@ std::string singular_json(const MaggiSystem& sys) {
 
 // Derive in the formulation asked for; "auto" derives the model's own and falls back to the null
 // space when that one has a singular set in the configuration (issue 6: no 0/0 where users simulate).
-std::optional<MaggiSystem> derive_as(ModelSpec& spec, const std::string& formulation, Diagnostics& diags) {
+std::optional<MaggiSystem> derive_as(ModelSpec& spec, const std::string& formulation, Diagnostics& diags,
+                                     const DeriveOptions& options = {}) {
   if (formulation == "maggi") spec.formulation = Formulation::maggi;
   if (formulation == "null_space") spec.formulation = Formulation::null_space;
-  auto sys = derive(spec, diags);
+  auto sys = derive(spec, diags, options);
   if (!sys || formulation != "auto" || sys->formulation == Formulation::null_space || sys->m == 0) return sys;
   bool singular = false;
   for (const auto& s : sys->singular) singular = singular || depends_on_configuration(s, *sys);
   if (!singular) return sys;
   spec.formulation = Formulation::null_space;
-  return derive(spec, diags);
+  return derive(spec, diags, options);
 }
 
 }  // namespace
@@ -179,7 +180,9 @@ int run_pipeline(const Options& opt, std::ostream& out, Diagnostics& diags) {
   auto t1 = Clock::now();
   std::optional<MaggiSystem> sys;
   try {
-    sys = derive_as(*spec, formulation, diags);
+    DeriveOptions derive_options;
+    derive_options.simplify = !opt.no_simplify;
+    sys = derive_as(*spec, formulation, diags, derive_options);
   } catch (const std::exception& e) {
     diags.error({opt.model, 0, 0}, std::string("derivation failed: ") + e.what(),
                 "this is a bug in maggi-gen if the model file is valid; please report it with the model");

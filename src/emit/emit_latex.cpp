@@ -89,10 +89,23 @@ size_t visible_width(const std::string& t) {
 std::string broken_terms(const Tex& tex, std::vector<ex> terms) {
   constexpr size_t kLineWidth = 110, kMaxTermChars = 2500;
   if (terms.empty()) return "0";
-  const bool sum = terms.size() > 1;
   // positive term first, as the printers do for a sum
   auto first_pos = std::find_if(terms.begin(), terms.end(), [](const ex& x) { return !detail::negative_term(x); });
   if (first_pos != terms.end()) std::rotate(terms.begin(), first_pos, first_pos + 1);
+  // A term too wide for a line is a product with a sum in it: set its expansion instead, which
+  // breaks between terms (the same value).
+  std::vector<ex> flat;
+  for (const auto& t : terms) {
+    if (is_a<mul>(t) && visible_width(tex(t)) > kLineWidth) {
+      const ex x = t.expand();
+      if (is_a<add>(x)) {
+        flat.insert(flat.end(), x.begin(), x.end());
+        continue;
+      }
+    }
+    flat.push_back(t);
+  }
+  terms = flat;
   std::vector<std::string> printed;
   for (const auto& t : terms) {
     printed.push_back(tex(t));
@@ -100,7 +113,7 @@ std::string broken_terms(const Tex& tex, std::vector<ex> terms) {
       return fmt::format("\\text{{(an expression of {} operations, too large to typeset; see the emitted code)}}",
                          count_ops(add(terms)));
   }
-  if (!sum) return printed[0];
+  if (printed.size() == 1) return printed[0];
   std::string s;
   size_t width = 0;
   for (size_t i = 0; i < printed.size(); ++i) {
@@ -300,7 +313,10 @@ std::string emit_latex(const ModelSpec& spec, const MaggiSystem& sys, bool docum
           else rest.push_back(t);
         }
         left.insert(left.end(), rest.begin(), rest.end());
-        l.push_back({broken_terms(tex, left) + " &= " + broken_terms(tex, right), "35b"});
+        const std::string lhs = broken_terms(tex, left), rhs = broken_terms(tex, right);
+        // a left side over several lines is set from the alignment point, the "=" on a line of its own
+        if (lhs.find('\n') == std::string::npos) l.push_back({lhs + " &= " + rhs, "35b"});
+        else l.push_back({"&" + lhs + " \\\\\n&= " + rhs, "35b"});
       }
       display(l);
     }

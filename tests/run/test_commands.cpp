@@ -37,7 +37,7 @@ TEST_CASE("simulate writes CSV named after the model's symbols and an SVG plot",
   fs::remove(csv), fs::remove(svg);
   CHECK(run(maggi::run::simulate_main, {"simulate", source_path("models/scenes/sled_free.yaml"), "-o",
                                         csv.string(), "--plot", svg.string(), "-q"}) == 0);
-  CHECK(first_line(csv) == "t,x,y,phi,v,w,lambda_1,energy,residual_1");
+  CHECK(first_line(csv) == "t,x,y,phi,v,w,lambda_w_1,energy,residual_w_1");
   std::ifstream in(csv);
   std::size_t rows = 0;
   for (std::string line; std::getline(in, line);) ++rows;
