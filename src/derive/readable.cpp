@@ -104,12 +104,16 @@ ReadableEquations readable_equations(const MaggiSystem& S) {
   size_t t = 0;
   for (int i = 0; i < S.n; ++i, ++t) {
     const ex alias = targets[t];
-    R.qd.push_back(qd_syms.count(alias) ? qd_value[i] : simplify_for_reading(alias.subs(written, subs_options::no_pattern)));
+    R.qd.push_back(qd_syms.count(alias)
+                       ? qd_value[i]
+                       : simplify_for_reading(alias.subs(written, subs_options::no_pattern)));
   }
   for (int a = 0; a < S.k; ++a, ++t)
-    R.maggi.push_back(simplify_for_reading(targets[t].subs(written, subs_options::no_pattern).expand(), true));
+    R.maggi.push_back(
+        simplify_for_reading(targets[t].subs(written, subs_options::no_pattern).expand(), true));
   for (int j = 0; j < S.m; ++j, ++t)
-    R.reactions.push_back(simplify_for_reading(targets[t].subs(written, subs_options::no_pattern).expand(), true));
+    R.reactions.push_back(
+        simplify_for_reading(targets[t].subs(written, subs_options::no_pattern).expand(), true));
   return R;
 }
 

@@ -1,6 +1,8 @@
 // Simplification that pays: trigonometric identities and common factors, applied where they lower
 // the operation count, to the named steps before the kernels are built (issue 14) and to what a
 // person reads (the readable equations, the singular sets).
+#include "derive/detail/simplify.hpp"
+
 #include <fmt/format.h>
 
 #include <functional>
@@ -11,7 +13,6 @@
 #include "derive/derive.hpp"
 #include "derive/detail/calculus.hpp"
 #include "derive/detail/expr_utils.hpp"
-#include "derive/detail/simplify.hpp"
 
 namespace maggi {
 
@@ -91,8 +92,10 @@ int tree_ops(const ex& e) {
       return n;
     }
   }
-  if (kind == Node::add || kind == Node::mul) n = static_cast<int>(nops) - 1;
-  else n = 1;
+  if (kind == Node::add || kind == Node::mul)
+    n = static_cast<int>(nops) - 1;
+  else
+    n = 1;
   for (size_t i = 0; i < nops; ++i) n += tree_ops(e.op(i));
   return n;
 }
@@ -109,7 +112,8 @@ ex simplify_polynomial_trig(const ex& e, int max_nodes, bool factor_trig) {
   const ex s = cos_squared_to_sine(expanded).expand();
   const ex c = Sin2ToCos2{}(expanded).expand();
   if (!factor_trig) return best_of({e, s, c});
-  return best_of({e, s, c, collect_common_factors(s), collect_common_factors(c), collect_common_factors(double_angles(s))});
+  return best_of({e, s, c, collect_common_factors(s), collect_common_factors(c),
+                  collect_common_factors(double_angles(s))});
 }
 
 }  // namespace detail
@@ -170,7 +174,8 @@ ex simplify_for_reading(const ex& e, bool keep_sum) {
   }
   const ex nd = e.numer_denom();
   if (nd.op(1).is_equal(1)) return detail::simplify_polynomial_trig(e, 400, true);
-  const ex n = detail::simplify_polynomial_trig(nd.op(0), 400, true), d = detail::simplify_polynomial_trig(nd.op(1), 400, true);
+  const ex n = detail::simplify_polynomial_trig(nd.op(0), 400, true),
+           d = detail::simplify_polynomial_trig(nd.op(1), 400, true);
   const ex r = n / d;
   return detail::tree_ops(r) < detail::tree_ops(e) ? r : e;
 }

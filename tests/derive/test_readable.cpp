@@ -2,7 +2,6 @@
 // simplified steps never cost more operations after CSE, the readable equations are the kernels'
 // own quantities, and singular sets come out in their simplest form.
 #include <catch2/catch.hpp>
-
 #include <filesystem>
 #include <random>
 
@@ -119,7 +118,8 @@ TEST_CASE("readable equations are the kernels' quantities, for every library mod
 TEST_CASE("singular sets: simplest form, stated once", "[derive][singular]") {
   symbol l("l"), phi("phi"), x("x"), y("y");
   // a snakeboard-like pivot: four trig terms equal to -l cos^2(phi)
-  const ex pivot = l * pow(sin(phi), 2) - l * pow(cos(phi), 2) - l * pow(sin(phi), 4) - l * pow(sin(phi), 2) * pow(cos(phi), 2);
+  const ex pivot = l * pow(sin(phi), 2) - l * pow(cos(phi), 2) - l * pow(sin(phi), 4) -
+                   l * pow(sin(phi), 2) * pow(cos(phi), 2);
   const ex s = maggi::simplest_pivot(pivot);
   CHECK(s.is_equal(-l * pow(cos(phi), 2)));
   maggi::SingularSet set{"pivot", s, pivot};

@@ -3,7 +3,6 @@
 // the text is compared from a fresh maggi-gen process.
 #include <catch2/catch.hpp>
 
-
 #include "emit/printers.hpp"
 
 TEST_CASE("LaTeX names: Greek letters and subscripts", "[emit][latex][names]") {
