@@ -93,12 +93,13 @@ std::string broken_terms(const Tex& tex, std::vector<ex> terms) {
   auto first_pos = std::find_if(terms.begin(), terms.end(), [](const ex& x) { return !detail::negative_term(x); });
   if (first_pos != terms.end()) std::rotate(terms.begin(), first_pos, first_pos + 1);
   // A term too wide for a line is a product with a sum in it: set its expansion instead, which
-  // breaks between terms (the same value).
+  // breaks between terms (the same value), where that is at most 12 terms and twice the operations.
   std::vector<ex> flat;
   for (const auto& t : terms) {
     if (is_a<mul>(t) && visible_width(tex(t)) > kLineWidth) {
       const ex x = t.expand();
-      if (is_a<add>(x)) {
+      // only where the expansion stays about as long: a product of long sums would multiply out
+      if (is_a<add>(x) && x.nops() <= 12 && count_ops(x) <= 2 * count_ops(t)) {
         flat.insert(flat.end(), x.begin(), x.end());
         continue;
       }

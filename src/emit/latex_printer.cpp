@@ -81,18 +81,27 @@ std::string tex_name(const std::string& name) {
 std::string LatexPrinter::product(const ex& e, int prec) const {
   numeric coeff = 1;
   std::vector<std::string> num, den;
+  std::vector<ex> numf, denf;
   for (size_t i = 0; i < e.nops(); ++i) {
     const ex& f = e.op(i);
     if (is_a<numeric>(f)) {
       coeff *= ex_to<numeric>(f);
     } else if (is_a<GiNaC::power>(f) && is_a<numeric>(f.op(1)) && ex_to<numeric>(f.op(1)).is_negative()) {
-      den.push_back(print(pow(f.op(0), -f.op(1)), kProduct));
+      denf.push_back(pow(f.op(0), -f.op(1)));
     } else {
-      num.push_back(print(f, kProduct));
+      numf.push_back(f);
     }
   }
+  // a lone sum over a fraction bar needs no parentheses: \frac{a + b}{L}
+  const bool lone = !denf.empty() && numf.size() == 1 && abs(coeff).numer() == 1;
+  const bool lone_den = denf.size() == 1 && abs(coeff).denom() == 1;
+  for (const auto& f : numf) num.push_back(print(f, lone ? kSum : kProduct));
+  for (const auto& f : denf) den.push_back(print(f, lone_den ? kSum : kProduct));
   // functions last: m s \ddot{\phi} \sin\phi, not m s \sin\phi \ddot{\phi} (which reads as sin(phi phi''))
-  std::stable_partition(num.begin(), num.end(), [](const std::string& f) { return f.rfind("\\sin", 0) != 0 && f.rfind("\\cos", 0) != 0 && f.rfind("\\tan", 0) != 0 && f.rfind("\\exp", 0) != 0 && f.rfind("\\log", 0) != 0; });
+  std::stable_partition(num.begin(), num.end(), [](const std::string& f) {
+    return f.rfind("\\sin", 0) != 0 && f.rfind("\\cos", 0) != 0 && f.rfind("\\tan", 0) != 0 &&
+           f.rfind("\\exp", 0) != 0 && f.rfind("\\log", 0) != 0;
+  });
   bool neg = coeff.is_negative();
   numeric c = abs(coeff);
   if (c.numer() != 1) num.insert(num.begin(), num_str(c.numer()));

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Every library model's --latex-doc compiles with pdflatex, contains its Maggi equations (one
 # \tag{35b} per independent speed) and its reactions (one \tag{50} per constraint), and stays within
-# the page budget 4 + 2 n (n coordinates): measured 2 pages for the sled, 24 for ntrailer_N16 and 35
+# the page budget 4 + 2 n (n coordinates): measured 2 pages for the sled, 26 for ntrailer_N16 and 36
 # for ntrailer_N32 (n = 35) when the budget was set.
 set -u
 gen=$1 src=$2 pdflatex=$3
