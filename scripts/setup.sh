@@ -5,7 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(g++ cmake ninja-build pkg-config libginac-dev libcln-dev libeigen3-dev libfmt-dev catch2
-          libyaml-cpp-dev libcli11-dev libboost-dev libsundials-dev texlive-latex-base
+          libyaml-cpp-dev libcli11-dev libboost-dev libsundials-dev texlive-latex-base poppler-utils
           clang-14 libclang-rt-14-dev)  # clang: the fuzzing stage of .ci/run (scripts/fuzz.sh)
 missing=()
 for p in "${packages[@]}"; do

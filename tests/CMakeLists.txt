@@ -13,9 +13,10 @@ function(maggi_add_test name)
 endfunction()
 
 maggi_add_test(test_parse parse/test_invalid_models.cpp parse/test_expressions.cpp)
-maggi_add_test(test_derive derive/test_sled_symbolic.cpp derive/test_assemble.cpp derive/test_hadamard.cpp)
+maggi_add_test(test_derive derive/test_sled_symbolic.cpp derive/test_assemble.cpp derive/test_hadamard.cpp
+  derive/test_readable.cpp)
 target_link_libraries(test_derive PRIVATE Eigen3::Eigen)
-maggi_add_test(test_emit emit/test_printers.cpp)
+maggi_add_test(test_emit emit/test_printers.cpp emit/test_latex.cpp)
 maggi_add_test(test_optimize optimize/test_cse.cpp)
 
 # Emit headers at build time with the CLI itself, then compile a test against them.
@@ -93,6 +94,10 @@ if(TARGET maggi_run)
   add_test(NAME cli_hostile_inputs
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/hostile_inputs.sh $<TARGET_FILE:maggi-gen> ${PROJECT_SOURCE_DIR})
 endif()
+add_test(NAME simplify_never_worse
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/simplify_never_worse.sh $<TARGET_FILE:maggi-gen> ${PROJECT_SOURCE_DIR})
+add_test(NAME latex_sled_golden
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/latex_golden.sh $<TARGET_FILE:maggi-gen> ${PROJECT_SOURCE_DIR})
 if(PDFLATEX)
   add_test(NAME latex_document_compiles
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/latex_compiles.sh $<TARGET_FILE:maggi-gen> ${PROJECT_SOURCE_DIR} ${PDFLATEX})
