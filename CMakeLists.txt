@@ -28,6 +28,7 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/run/CMakeLists.txt)
   add_subdirectory(src/run)
 endif()
 add_subdirectory(src/cli)
+include(Install)  # cmake --install: the CLI, models, the CMake package (maggi_add_model), pkg-config
 
 include(CTest)
 if(BUILD_TESTING)

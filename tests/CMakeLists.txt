@@ -73,6 +73,9 @@ target_link_libraries(test_generated PRIVATE maggi_emitted_models)
 # CLI-level checks: nothing half-written on error; the LaTeX document compiles.
 add_test(NAME cli_errors_leave_no_output
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/errors_leave_no_output.sh $<TARGET_FILE:maggi-gen> ${PROJECT_SOURCE_DIR})
+# The installed package: find_package + maggi_add_model in examples/downstream, against a temporary prefix.
+add_test(NAME install_downstream
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/install_downstream.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 if(PDFLATEX)
   add_test(NAME latex_document_compiles
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/latex_compiles.sh $<TARGET_FILE:maggi-gen> ${PROJECT_SOURCE_DIR} ${PDFLATEX})

@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "driver/pipeline.hpp"
+#include "emit/emit.hpp"
 #ifdef MAGGI_HAVE_RUN  // set by CMake when the runtime (src/run) is built
 #include "run/commands.hpp"
 #endif
@@ -20,6 +21,10 @@ int main(int argc, char** argv) {
       "equations (35b) and the reactions (50), and emits a self-contained C++ header.\n"
       "Subcommands (when built with the runtime): simulate SCENE.yaml, work-precision SCENE.yaml.",
       "maggi-gen"};
+  app.set_version_flag("--version", std::string("maggi-gen ") + maggi::kVersion);
+  app.footer(
+      "Exit codes: 0 success; 1 an error in the model or scene (file:line:col: error: ..., with a hint);\n"
+      "2 a usage error; 3 the output could not be written. simulate and work-precision: see their --help.");
   maggi::Options opt;
   std::string stop;
   app.add_option("model", opt.model, "model file (YAML; see README 'Model file format')")->required();
