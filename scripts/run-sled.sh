@@ -3,6 +3,6 @@
 # header to build/sled.hpp.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/setup.sh >/dev/null
+scripts/setup.sh maggi-gen >/dev/null  # the CLI only: the tests are built by scripts/test.sh
 build/maggi-gen models/sled.yaml --latex -o build/sled.hpp
 echo "% header written to build/sled.hpp"

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Installs what is missing (Debian packages, idempotent) and builds maggi-gen into build/.
-# Sourced by scripts/run-sled.sh and scripts/test.sh; safe to run again.
+# Installs what is missing (Debian packages, idempotent) and builds into build/: the given targets
+# (scripts/run-sled.sh: the CLI only), or everything (scripts/test.sh). Safe to run again.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -19,4 +19,5 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build build --parallel "$(nproc)"
+# scripts/setup.sh TARGET...: only those (run-sled.sh builds the CLI alone); no argument: everything
+cmake --build build --parallel "$(nproc)" ${1:+--target "$@"}

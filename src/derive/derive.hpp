@@ -66,6 +66,7 @@ struct MaggiSystem {
   GiNaC::matrix lambda_w;            // (m x k)  lambda = lambda0 + lambda_w wdot
   std::vector<GiNaC::ex> residual;   // (m)      a^k q' + a^k_{n+1}, in q' symbols
   std::string strategy;              // how a is solved; stated in the emitted header
+  std::string formulation_choice;    // why this formulation (set by the driver: asked for, or auto's reason)
   std::vector<SingularSet> singular;
 
   // Formulation::null_space, state x = [q, q'] (the speeds w are the q' symbols): M q'' + h = a^T lambda

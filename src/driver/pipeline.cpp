@@ -71,16 +71,44 @@ bool depends_on_configuration(const SingularSet& s, const MaggiSystem& sys) {
 
 // Derive in the formulation asked for; "auto" derives the model's own and falls back to the null
 // space when that one has a singular set in the configuration (issue 6: no 0/0 where users simulate).
+// The result says why it is in its formulation (formulation_choice: the header, simulate's summary).
 std::optional<MaggiSystem> derive_as(ModelSpec& spec, const std::string& formulation, Diagnostics& diags) {
   if (formulation == "maggi") spec.formulation = Formulation::maggi;
   if (formulation == "null_space") spec.formulation = Formulation::null_space;
   auto sys = derive(spec, diags);
-  if (!sys || formulation != "auto" || sys->formulation == Formulation::null_space || sys->m == 0) return sys;
-  bool singular = false;
-  for (const auto& s : sys->singular) singular = singular || depends_on_configuration(s, *sys);
-  if (!singular) return sys;
+  if (!sys) return sys;
+  const auto kind = [](const MaggiSystem& s) {
+    return std::string(s.formulation == Formulation::null_space ? "null_space" : s.hadamard ? "hadamard" : "maggi");
+  };
+  if (formulation != "auto") {
+    sys->formulation_choice = kind(*sys) + (formulation.empty() ? " (the model's formulation)" : " (asked for)");
+    return sys;
+  }
+  if (sys->formulation == Formulation::null_space || sys->m == 0) {
+    sys->formulation_choice =
+        kind(*sys) + (sys->m == 0 ? " (auto: the model has no constraints)" : " (auto: the model's own)");
+    return sys;
+  }
+  std::vector<std::string> singular;
+  for (const auto& s : sys->singular)
+    if (depends_on_configuration(s, *sys)) {
+      std::ostringstream e;
+      e << s.expression;
+      singular.push_back(fmt::format("{} ({}), zero at {}", e.str(), s.what, s.where()));
+    }
+  if (singular.empty()) {
+    sys->formulation_choice = kind(*sys) + " (auto: the model's own; it divides by nothing that depends on q or t)";
+    return sys;
+  }
+  const std::string own = kind(*sys);
   spec.formulation = Formulation::null_space;
-  return derive(spec, diags);
+  sys = derive(spec, diags);
+  if (sys)
+    sys->formulation_choice = fmt::format(
+        "null_space (auto: the model's {} form divides by {}; formulation: maggi keeps that form where the "
+        "motion avoids the set)",
+        own, names(singular));
+  return sys;
 }
 
 }  // namespace
@@ -174,6 +202,7 @@ int run_pipeline(const Options& opt, std::ostream& out, Diagnostics& diags) {
       out << fmt::format("  n = {} ({}), m = {}, {} ({})\n", plural(sys->n, "coordinate"), names(qn),
                          plural(sys->m, "constraint"), plural(sys->k, "independent speed"), names(sys->speed_names));
     out << "  solve of a: " << sys->strategy << "\n";
+    out << "  formulation: " << sys->formulation_choice << "\n";
     const Specialization& sp = spec->specialization;
     if (!sp.scene_file.empty()) {
       std::vector<std::string> folded;

@@ -30,6 +30,13 @@ std::string join(const std::vector<std::string>& v, const std::string& sep) {
   return s;
 }
 
+// Text inside a C++ string literal.
+std::string escaped(const std::string& text) {
+  std::string s;
+  for (char c : text) s += c == '"' || c == '\\' ? std::string("\\") + c : std::string(1, c);
+  return s;
+}
+
 std::string quoted_array(const std::string& name, const std::string& size, const std::vector<std::string>& items) {
   std::vector<std::string> q;
   for (const auto& i : items) q.push_back("\"" + i + "\"");
@@ -62,6 +69,9 @@ class HeaderWriter {
     s += fmt::format("// maggi: x = [q, speeds of the completion]; hadamard: the same with the independent q'; "
                      "null_space: x = [q, q']\n"
                      "inline constexpr const char* formulation_kind = \"{}\";\n", formulation_kind());
+    if (!sys_.formulation_choice.empty())  // why this one (formulation: auto says what it chose and why)
+      s += fmt::format("inline constexpr const char* formulation_choice = \"{}\";\n",
+                       escaped(sys_.formulation_choice));
     s += fmt::format("inline constexpr const char* jacobian_kind = \"{}\";\n",
                      sys_.jacobian_symbolic && sys_.k > 0 ? "symbolic" : "central-differences");
     s += quoted_array("state_names", "n_state", state_names());
@@ -394,11 +404,23 @@ class HeaderWriter {
   }
 
  private:
+  // e as a decimal of 40 significant digits (GiNaC prints floats as 0.314... or 3.14...E-15, both C++ syntax)
+  static std::string decimal(const ex& e) {
+    const long saved = Digits;
+    Digits = 40;
+    std::ostringstream os;
+    os << e.evalf();
+    Digits = saved;
+    return os.str();
+  }
+
   static std::string literal(const Parameter& p) {
-    // The text as written when it is a plain decimal (exact in long double), else the double value.
+    // The text as written when it is a plain decimal (exact in long double); a constant expression
+    // (pi/10) as a decimal of 40 significant digits, which the compiler rounds correctly to long double.
     static const std::string digits = "0123456789.eE+-";
     bool plain = !p.default_text.empty() && p.default_text.find_first_not_of(digits) == std::string::npos;
     std::string s = plain ? p.default_text : fmt::format("{:.17g}", p.default_value);
+    if (!plain && !p.default_exact.is_zero()) s = decimal(p.default_exact);
     if (s.find_first_of(".eE") == std::string::npos) s += ".0";
     return s;
   }

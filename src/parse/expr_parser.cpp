@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <fmt/format.h>
 
 namespace maggi::detail {
@@ -209,6 +210,21 @@ std::variant<GiNaC::ex, ExprError> parse_expression(const std::string& text, con
   } catch (const std::exception& e) {
     return ExprError{0, std::string("cannot evaluate expression: ") + e.what(), ""};
   }
+}
+
+std::variant<GiNaC::ex, ExprError> parse_constant(const std::string& text) {
+  ExprContext numbers;
+  numbers.symbols["pi"] = {SymbolEntry::Kind::constant, GiNaC::Pi, {}};
+  auto r = parse_expression(text, numbers);
+  if (auto* e = std::get_if<GiNaC::ex>(&r)) {
+    const GiNaC::ex v = e->evalf();
+    if (!GiNaC::is_a<GiNaC::numeric>(v) || !GiNaC::ex_to<GiNaC::numeric>(v).is_real() ||
+        !std::isfinite(GiNaC::ex_to<GiNaC::numeric>(v).to_double()))
+      return ExprError{0, "'" + text + "' is not a finite real number", "e.g. 0.25, pi/10, 9.81*2, sqrt(2)/2"};
+  } else {
+    std::get<ExprError>(r).hint = "a constant: numbers, pi, + - * / ^ and sin cos tan exp log sqrt, e.g. pi/10";
+  }
+  return r;
 }
 
 }  // namespace maggi::detail

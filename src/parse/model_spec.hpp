@@ -30,6 +30,7 @@ struct Parameter {
   SourceLoc loc;
   double default_value = 0;
   std::string default_text;  // as written, so emitted defaults are exact in long double too
+  GiNaC::ex default_exact;   // the default as an exact constant (a rational, or e.g. pi/10)
   GiNaC::symbol sym;
 };
 

@@ -127,12 +127,16 @@ class ModelParser {
           par.loc = loc(it->first);
           if (!declare(par.name, par.loc, "parameter")) continue;
           declared_parameters_.push_back(par.name);
-          try {
-            par.default_value = it->second.as<double>();
+          // a number or a constant expression (pi/10), kept exact for the long double instantiation
+          const auto value = it->second.IsScalar() ? detail::parse_constant(it->second.Scalar())
+                                                   : std::variant<GiNaC::ex, detail::ExprError>(detail::ExprError{});
+          if (const auto* e = std::get_if<GiNaC::ex>(&value)) {
+            par.default_exact = *e;
+            par.default_value = GiNaC::ex_to<GiNaC::numeric>(e->evalf()).to_double();
             par.default_text = it->second.Scalar();
-          } catch (const YAML::Exception&) {
-            d_.error(loc(it->second), fmt::format("the default value of parameter '{}' is not a number", par.name),
-                     "write `name: value`, e.g. `m: 1.5`");
+          } else {
+            d_.error(loc(it->second), fmt::format("the default value of parameter '{}' is not a constant", par.name),
+                     "write `name: value`, a number or a constant expression, e.g. `m: 1.5` or `lam: pi/10`");
             continue;
           }
           if (const SceneRequest::Fixed* f = fixed(par.name)) {
@@ -783,11 +787,9 @@ class ModelParser {
 
   // The scene's number as an exact rational (the expression language's decimals).
   GiNaC::ex fixed_value(const SceneRequest::Fixed& f) {
-    ExprContext numbers;
-    numbers.symbols["pi"] = {SymbolEntry::Kind::constant, GiNaC::Pi, {}};
-    auto r = detail::parse_expression(f.text, numbers);
+    auto r = detail::parse_constant(f.text);
     if (auto* e = std::get_if<GiNaC::ex>(&r)) return *e;
-    d_.error(f.at, fmt::format("the fixed value of '{}' is not a number", f.name), "write e.g. `0` or `0.25`");
+    d_.error(f.at, fmt::format("the fixed value of '{}' is not a constant", f.name), "write e.g. `0`, `0.25` or `pi/10`");
     return 0;
   }
 

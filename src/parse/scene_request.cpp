@@ -1,5 +1,7 @@
 #include "parse/scene_request.hpp"
 
+#include "parse/detail/expr_parser.hpp"
+
 #include <fmt/format.h>
 
 #include <cmath>
@@ -14,12 +16,6 @@ SourceLoc at(const std::string& path, const YAML::Node& n) {
   const YAML::Mark m = n.Mark();
   if (m.line < 0) return {path, 0, 0};
   return {path, m.line + 1, m.column + 1};
-}
-
-bool is_number(const std::string& s) {
-  char* end = nullptr;
-  const double v = std::strtod(s.c_str(), &end);
-  return !s.empty() && end == s.c_str() + s.size() && std::isfinite(v);
 }
 
 }  // namespace
@@ -79,9 +75,9 @@ bool read_scene_request(const YAML::Node& root, const std::string& path, SceneRe
         for (const auto& e : out.fixed) twice = twice || e.name == fx.name;
         if (twice)
           d.error(fx.at, fmt::format("'{}' given twice in fixed", fx.name), "");
-        else if (!is_number(fx.text))
-          d.error(at(path, f.second), fmt::format("the fixed value of '{}' must be a number", fx.name),
-                  "write a decimal number such as 0 or 0.25 (it is folded exactly)");
+        else if (!std::holds_alternative<GiNaC::ex>(detail::parse_constant(fx.text)))
+          d.error(at(path, f.second), fmt::format("the fixed value of '{}' must be a constant", fx.name),
+                  "a number or a constant expression such as 0.25, pi/10 or 9.81*2 (it is folded exactly)");
         else
           out.fixed.push_back(fx);
       }

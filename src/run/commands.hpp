@@ -5,6 +5,12 @@
 
 namespace maggi::run {
 
+// The --help footer of both subcommands.
+inline constexpr const char* kExitCodesHelp =
+    "Exit codes: 0 success; 1 an error in the scene or the model (file:line:col: error: ..., with a hint);\n"
+    "2 a usage error; 3 compiling the model failed; 4 the integration failed (simulate -o still writes the\n"
+    "rows up to the failure).";
+
 int simulate_main(int argc, char** argv);
 int work_precision_main(int argc, char** argv);
 

@@ -158,7 +158,6 @@ void integrate_cvode(const Problem& pb, const RunSettings& rs, Trajectory<double
   out.x.resize(times.size() * std::size_t(n));
   SingularSetMonitor<double> singular(pb);
   const auto record = [&](std::size_t k, double t) {
-    out.t[k] = t;
     double* r = out.row(k);
     for (int i = 0; i < n; ++i) {
       r[i] = y[i];
@@ -170,6 +169,7 @@ void integrate_cvode(const Problem& pb, const RunSettings& rs, Trajectory<double
     // CVODE's interpolant between projected steps is only as close to the manifold as its error
     if (stab.projection()) stab.project(t, r);
     singular.check(t, r);
+    out.t[k] = t;  // last: set once the row passed every check (integrate keeps those on failure)
     if (rs.progress) rs.progress(t);
   };
   record(0, times.front());

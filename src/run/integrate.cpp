@@ -95,7 +95,6 @@ template <class S> struct Recorder {
   std::size_t k = 0;
   template <class State> void operator()(const State& x, S t) {
     S* r = out.row(k);
-    out.t[k] = t;
     for (int i = 0; i < out.n_state; ++i) {
       r[i] = x[std::size_t(i)];
       if (!std::isfinite(r[i]))
@@ -104,6 +103,7 @@ template <class S> struct Recorder {
                                double(t));
     }
     singular.check(t, r);
+    out.t[k] = t;  // last: a row whose time is set passed every check (integrate keeps those on failure)
     ++k;
     if (rs.progress) rs.progress(double(t));
   }
@@ -328,7 +328,8 @@ RunStats integrate(const Problem& pb, const RunSettings& rs, Trajectory<S>& out)
   const int n = pb.model->n_state;
   const std::size_t nt = pb.times.size();
   out.n_state = n;
-  out.t.resize(nt);
+  // NaN marks a row not (yet) recorded: on failure the rows up to it are kept, the rest cut off
+  out.t.assign(nt, std::numeric_limits<S>::quiet_NaN());
   out.x.resize(nt * std::size_t(n));
   // the grid and the initial state in S (the double values, so both precisions solve one problem)
   std::vector<S> times(pb.times.begin(), pb.times.end());
@@ -340,19 +341,27 @@ RunStats integrate(const Problem& pb, const RunSettings& rs, Trajectory<S>& out)
     throw IntegrationError("rk4 needs a fixed step size", pb.t0());
 
   const auto start = std::chrono::steady_clock::now();
-  if (is_cvode(rs.method)) {
-    if constexpr (std::is_same_v<S, double>)
-      integrate_cvode(pb, rs, out, stats, stab);
-    else
-      throw IntegrationError(fmt::format("{} runs in double only (SUNDIALS' realtype)", name_of(rs.method)),
-                             pb.t0());
-  } else if (rs.method == Method::rosenbrock4) {
-    ublas::vector<S> x(static_cast<std::size_t>(n));
-    for (int i = 0; i < n; ++i) x[std::size_t(i)] = S(pb.x0[std::size_t(i)]);
-    rosenbrock_method(ev, rs, x, times, rec, stats);
-  } else {
-    std::vector<S> x(pb.x0.begin(), pb.x0.end());
-    explicit_method(ev, rs, x, times, rec, stats);
+  try {
+    if (is_cvode(rs.method)) {
+      if constexpr (std::is_same_v<S, double>)
+        integrate_cvode(pb, rs, out, stats, stab);
+      else
+        throw IntegrationError(fmt::format("{} runs in double only (SUNDIALS' realtype)", name_of(rs.method)),
+                               pb.t0());
+    } else if (rs.method == Method::rosenbrock4) {
+      ublas::vector<S> x(static_cast<std::size_t>(n));
+      for (int i = 0; i < n; ++i) x[std::size_t(i)] = S(pb.x0[std::size_t(i)]);
+      rosenbrock_method(ev, rs, x, times, rec, stats);
+    } else {
+      std::vector<S> x(pb.x0.begin(), pb.x0.end());
+      explicit_method(ev, rs, x, times, rec, stats);
+    }
+  } catch (const IntegrationError&) {
+    std::size_t kept = 0;
+    while (kept < out.t.size() && !std::isnan(out.t[kept])) ++kept;
+    out.t.resize(kept);
+    out.x.resize(kept * std::size_t(n));
+    throw;
   }
   stats.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (stab.baumgarte()) stats.baumgarte_alpha = stab.alpha();

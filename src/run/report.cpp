@@ -157,8 +157,9 @@ std::vector<double> nice_ticks(double lo, double hi, int n) {
 
 }  // namespace
 
-bool write_csv(const std::string& path, const Columns& c) {
+bool write_csv(const std::string& path, const Columns& c, const std::vector<std::string>& comments) {
   std::string s;
+  for (const auto& line : comments) s += "# " + line + "\n";
   for (std::size_t j = 0; j < c.names.size(); ++j) s += (j ? "," : "") + c.names[j];
   s += "\n";
   for (std::size_t r = 0; r < c.rows(); ++r) {

@@ -42,7 +42,8 @@ template <class S> ResidualMaxima residual_maxima(const Problem& pb, const Traje
 // residual_maxima(...).largest()
 template <class S> double max_residual(const Problem& pb, const Trajectory<S>& tr);
 
-bool write_csv(const std::string& path, const Columns& c);
+// `comments`: lines written first, each prefixed "# " (what produced the table, e.g. the formulation).
+bool write_csv(const std::string& path, const Columns& c, const std::vector<std::string>& comments = {});
 // One panel per column (t excluded) against t.
 bool write_time_plot(const std::string& path, const Columns& c, const std::string& title);
 

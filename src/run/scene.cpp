@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <map>
 
 #include <Eigen/Dense>
@@ -364,10 +365,14 @@ std::string state_list(const CompiledModel& m) { return join(m.state_names); }
 // Independent speeds from given coordinate rates: kinematics is affine in the speeds,
 // qdot = K0 + K s (n x (n-m)); least squares on the given rows, then check the misfit.
 bool speeds_from_velocities(const Scene& sc, const CompiledModel& m, const Problem& pb,
-                            std::vector<double>& x0, Diagnostics& diags) {
+                            std::vector<double>& x0, Diagnostics& diags, const SpeedRows* speed_rows) {
   const int nq = m.n_coordinates, ns = m.n_speeds;
-  std::vector<int> rows;
-  std::vector<double> target;
+  const double t0 = pb.t0();
+  // Every given value is a linear function of the rates, c . q' + c0 = target: a rate q_k' (c = e_k),
+  // or one of the model's own speeds that this formulation does not have (its row of Eq. 19).
+  std::vector<Eigen::VectorXd> coeff;
+  std::vector<double> offset, target;
+  std::vector<std::string> label;
   for (const auto& nv : sc.velocities) {
     int k = -1;
     if (nv.name.size() > 1 && nv.name.back() == '\'') k = m.index_of_state(nv.name.substr(0, nv.name.size() - 1));
@@ -378,40 +383,59 @@ bool speeds_from_velocities(const Scene& sc, const CompiledModel& m, const Probl
                         "velocities are given as " + join(rates));
       return false;
     }
-    rows.push_back(k);
+    coeff.push_back(Eigen::VectorXd::Unit(nq, k));
+    offset.push_back(0);
     target.push_back(nv.value);
+    label.push_back(nv.name);
   }
-  const double t0 = pb.t0();
+  if (!sc.own_speeds.empty()) {
+    const std::size_t nb = speed_rows->names.size();
+    std::vector<double> c(nb * std::size_t(nq + 1));
+    speed_rows->rows(t0, x0.data(), pb.p.data(), c.data());
+    for (const auto& nv : sc.own_speeds) {
+      const auto b = std::size_t(std::find(speed_rows->names.begin(), speed_rows->names.end(), nv.name) -
+                                 speed_rows->names.begin());
+      coeff.push_back(Eigen::Map<const Eigen::VectorXd>(c.data() + b * std::size_t(nq + 1), nq));
+      offset.push_back(c[b * std::size_t(nq + 1) + std::size_t(nq)]);
+      target.push_back(nv.value);
+      label.push_back(nv.name);
+    }
+  }
+  const Eigen::Index ng = Eigen::Index(coeff.size());
   std::vector<double> x = x0, qd(static_cast<std::size_t>(nq));
   const auto& k = m.f64;
   for (int j = 0; j < ns; ++j) x[std::size_t(nq + j)] = 0;
   k.kinematics(t0, x.data(), pb.p.data(), pb.u.data(), qd.data());
-  const std::vector<double> qd0 = qd;
-  // The given rates, and the constraints a q' + a_t = 0 as further rows: with speeds that satisfy
+  const Eigen::VectorXd qd0 = Eigen::Map<const Eigen::VectorXd>(qd.data(), nq);
+  // The given values, and the constraints a q' + a_t = 0 as further rows: with speeds that satisfy
   // the constraints by construction (Maggi's quasi-velocities) these rows vanish; with the q'
   // themselves as speeds (null space) they complete rates not given and reject inconsistent ones.
-  const int nc = m.n_constraints;
+  const int nc = k.constraint_residuals ? m.n_constraints : 0;
   std::vector<double> res0(static_cast<std::size_t>(nc)), res(static_cast<std::size_t>(nc));
-  k.constraint_residuals(t0, x.data(), pb.p.data(), pb.u.data(), res0.data());
-  const Eigen::Index nr = Eigen::Index(rows.size()) + nc;
+  if (nc > 0) k.constraint_residuals(t0, x.data(), pb.p.data(), pb.u.data(), res0.data());
+  const Eigen::Index nr = ng + nc;
   Eigen::MatrixXd K(nr, ns);
   Eigen::VectorXd b(nr);
   for (int j = 0; j < ns; ++j) {
     for (int i = 0; i < ns; ++i) x[std::size_t(nq + i)] = i == j ? 1 : 0;
     k.kinematics(t0, x.data(), pb.p.data(), pb.u.data(), qd.data());
-    k.constraint_residuals(t0, x.data(), pb.p.data(), pb.u.data(), res.data());
-    for (std::size_t r = 0; r < rows.size(); ++r)
-      K(Eigen::Index(r), j) = qd[std::size_t(rows[r])] - qd0[std::size_t(rows[r])];
-    for (int c = 0; c < nc; ++c) K(Eigen::Index(rows.size()) + c, j) = res[std::size_t(c)] - res0[std::size_t(c)];
+    if (nc > 0) k.constraint_residuals(t0, x.data(), pb.p.data(), pb.u.data(), res.data());
+    const Eigen::VectorXd dq = Eigen::Map<const Eigen::VectorXd>(qd.data(), nq) - qd0;
+    for (Eigen::Index r = 0; r < ng; ++r) K(r, j) = coeff[std::size_t(r)].dot(dq);
+    for (int c = 0; c < nc; ++c) K(ng + c, j) = res[std::size_t(c)] - res0[std::size_t(c)];
   }
-  for (std::size_t r = 0; r < rows.size(); ++r)
-    b(Eigen::Index(r)) = target[r] - qd0[std::size_t(rows[r])];
-  for (int c = 0; c < nc; ++c) b(Eigen::Index(rows.size()) + c) = -res0[std::size_t(c)];
+  for (Eigen::Index r = 0; r < ng; ++r)
+    b(r) = target[std::size_t(r)] - coeff[std::size_t(r)].dot(qd0) - offset[std::size_t(r)];
+  for (int c = 0; c < nc; ++c) b(ng + c) = -res0[std::size_t(c)];
+  const SourceLoc where = sc.velocities_at.line ? sc.velocities_at : sc.initial_at;
   const auto qr = K.colPivHouseholderQr();
   if (qr.rank() < ns) {
     std::vector<std::string> speeds(m.state_names.begin() + nq, m.state_names.end());
-    diags.error(sc.velocities_at, "the given velocities do not determine the speeds " + join(speeds),
-                      "give more coordinate rates, or the speeds themselves under initial:");
+    diags.error(where, "the given velocities (" + join(label) + ") do not determine the speeds " + join(speeds),
+                nc == 0 && m.n_constraints > 0
+                    ? "the constraints would complete them, but the header has no constraint_residuals: add "
+                      "residuals to outputs:, or give the speeds themselves under initial:"
+                    : "give more coordinate rates, or the speeds themselves under initial:");
     return false;
   }
   const Eigen::VectorXd s = qr.solve(b);
@@ -419,15 +443,14 @@ bool speeds_from_velocities(const Scene& sc, const CompiledModel& m, const Probl
   const double scale = 1 + b.lpNorm<Eigen::Infinity>();
   if (misfit.lpNorm<Eigen::Infinity>() > 1e-9 * scale) {
     std::string detail;
-    for (std::size_t r = 0; r < rows.size(); ++r)
-      detail += fmt::format("{}{}' = {:.6g} (the constraints allow {:.6g})", r ? ", " : "",
-                            m.state_names[std::size_t(rows[r])], target[r],
-                            target[r] + misfit(Eigen::Index(r)));
+    for (Eigen::Index r = 0; r < ng; ++r)
+      detail += fmt::format("{}{} = {:.6g} (the constraints allow {:.6g})", r ? ", " : "", label[std::size_t(r)],
+                            target[std::size_t(r)], target[std::size_t(r)] + misfit(r));
     for (int c = 0; c < nc; ++c)
-      if (std::abs(misfit(Eigen::Index(rows.size()) + c)) > 1e-9 * scale)
-        detail += fmt::format(", constraint {} off by {:.3g}", c + 1, misfit(Eigen::Index(rows.size()) + c));
+      if (std::abs(misfit(ng + c)) > 1e-9 * scale)
+        detail += fmt::format(", constraint {} off by {:.3g}", c + 1, misfit(ng + c));
     std::vector<std::string> speeds(m.state_names.begin() + nq, m.state_names.end());
-    diags.error(sc.velocities_at,
+    diags.error(where,
                       "inconsistent initial velocities: they violate the constraints of model " +
                           m.name + ": " + detail,
                       "give velocities that satisfy the constraints, or the independent speeds (" +
@@ -438,21 +461,43 @@ bool speeds_from_velocities(const Scene& sc, const CompiledModel& m, const Probl
   return true;
 }
 
-// The null space's speeds are the q' themselves. A scene written for a Hadamard form gives its
-// independent ones (x_dot, phi_dot) under initial:; read those as coordinate rates and let the
-// constraints give the others, as for velocities: (the same scene then runs in either formulation).
-const Scene& with_rates_completed(const Scene& sc, const CompiledModel& m, Scene& storage) {
-  if (m.formulation_kind != "null_space" || !sc.velocities.empty()) return sc;
-  int given = 0;
-  for (const auto& nv : sc.initial) given += m.index_of_state(nv.name) >= m.n_coordinates;
-  if (given == 0 || given == m.n_speeds) return sc;
+// initial: in the names of another formulation of the same model, so one scene runs in either:
+// - the null space's speeds are the q' themselves: a scene written for a Hadamard form gives its
+//   independent ones (x_dot, phi_dot); read those as coordinate rates and let the constraints give
+//   the others, as for velocities:;
+// - in Maggi's form, rates named q_dot (the null space's speeds) are read as velocities q';
+// - the model's own speeds (its quasi-velocities v, w, which another formulation does not have)
+//   are linear in the rates (Eq. 19) and are solved for with the constraints (speed_rows).
+const Scene& with_rates_completed(const Scene& sc, const CompiledModel& m, const SpeedRows* speed_rows,
+                                  Scene& storage) {
+  const int nq = m.n_coordinates;
+  const auto rate_of = [&](const std::string& name) {  // "x_dot" -> "x" when x is a coordinate
+    if (name.size() <= 4 || name.compare(name.size() - 4, 4, "_dot") != 0) return -1;
+    const int i = m.index_of_state(name.substr(0, name.size() - 4));
+    return i < nq ? i : -1;
+  };
+  const auto own_speed = [&](const std::string& name) {
+    return speed_rows && std::find(speed_rows->names.begin(), speed_rows->names.end(), name) != speed_rows->names.end();
+  };
+  int given = 0, foreign = 0;
+  for (const auto& nv : sc.initial) {
+    const int i = m.index_of_state(nv.name);
+    given += i >= nq;
+    foreign += i < 0 && (rate_of(nv.name) >= 0 || own_speed(nv.name));
+  }
+  const bool partial_null_space = m.formulation_kind == "null_space" && given > 0 && given < m.n_speeds;
+  if (!sc.velocities.empty() || (foreign == 0 && !partial_null_space)) return sc;
   storage = sc;
   storage.initial.clear();
   storage.velocities_at = sc.initial_at;
   for (const auto& nv : sc.initial) {
     const int i = m.index_of_state(nv.name);
-    if (i >= m.n_coordinates)
-      storage.velocities.push_back({m.state_names[std::size_t(i - m.n_coordinates)] + "'", nv.value, nv.at});
+    if (i >= nq)
+      storage.velocities.push_back({m.state_names[std::size_t(i - nq)] + "'", nv.value, nv.at});
+    else if (i < 0 && rate_of(nv.name) >= 0)
+      storage.velocities.push_back({m.state_names[std::size_t(rate_of(nv.name))] + "'", nv.value, nv.at});
+    else if (i < 0 && own_speed(nv.name))
+      storage.own_speeds.push_back(nv);
     else
       storage.initial.push_back(nv);
   }
@@ -462,11 +507,11 @@ const Scene& with_rates_completed(const Scene& sc, const CompiledModel& m, Scene
 }  // namespace
 
 std::optional<Problem> bind_scene(const Scene& scene, std::shared_ptr<const CompiledModel> model,
-                                  Diagnostics& diags, const maggi::Specialization* sp) {
+                                  Diagnostics& diags, const maggi::Specialization* sp, const SpeedRows* speed_rows) {
   const std::size_t before = diags.all().size();
   const CompiledModel& m = *model;
   Scene storage;
-  const Scene& sc = with_rates_completed(scene, m, storage);
+  const Scene& sc = with_rates_completed(scene, m, speed_rows, storage);
   Problem pb;
   pb.model = model;
   pb.p = m.default_parameters;
@@ -528,7 +573,7 @@ std::optional<Problem> bind_scene(const Scene& scene, std::shared_ptr<const Comp
     pb.x0[std::size_t(i)] = nv.value;
     given[std::size_t(i)] = true;
   }
-  const bool have_velocities = !sc.velocities.empty();
+  const bool have_velocities = !sc.velocities.empty() || !sc.own_speeds.empty();
   std::vector<std::string> missing;
   for (int i = 0; i < m.n_state; ++i) {
     const bool speed = i >= m.n_coordinates;
@@ -564,7 +609,7 @@ std::optional<Problem> bind_scene(const Scene& scene, std::shared_ptr<const Comp
                        [](const Diagnostic& d) { return d.severity == Severity::error; });
   };
   if (errors_since()) return std::nullopt;
-  if (have_velocities && !speeds_from_velocities(sc, m, pb, pb.x0, diags)) return std::nullopt;
+  if (have_velocities && !speeds_from_velocities(sc, m, pb, pb.x0, diags, speed_rows)) return std::nullopt;
 
   // autonomy: constant inputs and xdot unchanged when only t moves (bitwise)
   pb.autonomous = pb.time_inputs.empty();

@@ -2,6 +2,7 @@
 // and integrator. load_scene reads and checks the YAML on its own; bind_scene checks it against
 // the compiled model (names, missing values, consistency of initial velocities) -> Problem.
 #pragma once
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -69,6 +70,7 @@ struct Scene {
   std::string model_path;  // resolved relative to the scene file
   SourceLoc at, model_at, initial_at, velocities_at, integrator_at, analytic_at;
   std::vector<NamedValue> parameters, initial, velocities;  // velocities: "q'" -> value
+  std::vector<NamedValue> own_speeds;  // (bind_scene) initial: values of model speeds this formulation lacks
   std::vector<InputSpec> inputs;
   double t_start = 0, t_end = 0, output_interval = 0;
   Outputs outputs{true, false, false, false};
@@ -102,10 +104,21 @@ struct Problem {
   double t_end() const { return times.back(); }
 };
 
+// The model's own speeds as linear functions of the coordinate rates (its quasi-velocity rows,
+// Eq. 19), w_b = sum_i c_bi(q,t) q'_i + c_b0(q,t), so that initial: may give them in a formulation
+// whose state does not hold them (the null space); the open session forms them from the model file.
+struct SpeedRows {
+  std::vector<std::string> names;
+  // c: names.size() rows of n_coordinates + 1 values (c_b1..c_bn, c_b0), at (t, q, p in the compiled
+  // model's parameter order)
+  std::function<void(double t, const double* q, const double* p, double* c)> rows;
+};
+
 // `specialization`: what the header was specialized to (maggi::specialization_for); values the
 // scene gives for parameters or inputs it dropped with a disabled effect are skipped with a
 // warning. Outputs the compiled model has no kernel for are errors.
 std::optional<Problem> bind_scene(const Scene& scene, std::shared_ptr<const CompiledModel> model,
-                                  Diagnostics& diags, const maggi::Specialization* specialization = nullptr);
+                                  Diagnostics& diags, const maggi::Specialization* specialization = nullptr,
+                                  const SpeedRows* speed_rows = nullptr);
 
 }  // namespace maggi::run

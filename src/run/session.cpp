@@ -2,6 +2,8 @@
 
 #include <sys/stat.h>
 
+#include <cmath>
+
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -11,6 +13,8 @@
 #include <fmt/format.h>
 
 #include "driver/pipeline.hpp"
+#include "parse/parse.hpp"
+#include "run/time_function.hpp"
 
 namespace maggi::run {
 
@@ -31,11 +35,109 @@ std::string namespace_of(const std::string& header) {
   return std::regex_search(header, m, ns) ? m[2].str() : std::string();
 }
 
+// The header's `inline constexpr const char* formulation_choice = "...";`, "" if it has none.
+std::string formulation_choice_of(const std::string& header) {
+  static const std::regex decl(R"re(const char\* formulation_choice = "((?:[^"\\]|\\.)*)";)re");
+  std::smatch m;
+  if (!std::regex_search(header, m, decl)) return {};
+  return std::regex_replace(m[1].str(), std::regex(R"(\\(.))"), "$1");
+}
+
 // This executable, by size and modification time: a rebuilt pipeline may emit other code.
 std::string executable_identity() {
   struct stat st {};
   if (::stat("/proc/self/exe", &st) != 0) return {};
   return fmt::format("{}:{}.{}", st.st_size, st.st_mtim.tv_sec, st.st_mtim.tv_nsec);
+}
+
+struct Setting {
+  std::string name;
+  double value = 0;
+};
+
+// --set NAME=VALUE items; a malformed one is reported and makes it nullopt.
+std::optional<std::vector<Setting>> parse_settings(const std::vector<std::string>& items) {
+  std::vector<Setting> out;
+  bool ok = true;
+  for (const auto& item : items) {
+    const auto eq = item.find('=');
+    const std::string name = item.substr(0, eq), text = eq == std::string::npos ? "" : item.substr(eq + 1);
+    TimeFunction::ParseError pe;
+    std::optional<TimeFunction> f;
+    if (eq != std::string::npos && !name.empty()) f = TimeFunction::parse(text, pe);
+    if (!f || f->depends_on_time() || !std::isfinite(f->operator()(0.0))) {
+      std::cerr << "--set " << item << ": error: "
+                << (eq == std::string::npos || name.empty() ? "expected NAME=VALUE"
+                    : !f                                    ? "bad value: " + pe.message
+                                                            : "the value must be a finite constant")
+                << "\n  hint: e.g. --set m=2 --set phi=pi/4 (a parameter or an initial value; numbers, pi, + - * / ^)\n";
+      ok = false;
+      continue;
+    }
+    out.push_back({name, f->operator()(0.0)});
+  }
+  if (!ok) return std::nullopt;
+  return out;
+}
+
+// Puts --set values into the scene where it names them, else where the model has them (a parameter,
+// else an initial value: bind_scene reports a name that is neither). A parameter fixed: by the scene
+// is compiled into the code and cannot be set at run time.
+bool apply_settings(const std::vector<Setting>& settings, Scene& sc, const CompiledModel& model) {
+  bool ok = true;
+  for (const auto& st : settings) {
+    const SourceLoc at{"--set " + st.name, 0, 0};
+    const auto set_in = [&](std::vector<NamedValue>& list) {
+      for (auto& nv : list)
+        if (nv.name == st.name) return nv.value = st.value, true;
+      return false;
+    };
+    bool fixed = false;
+    for (const auto& f : sc.request.fixed) fixed = fixed || f.name == st.name;
+    if (fixed) {
+      std::cerr << format(Diagnostic{Severity::error, at,
+                                     "parameter '" + st.name + "' is folded into the generated code by the scene's fixed:",
+                                     "a fixed parameter is a constant of the compiled code; --set sets the others"})
+                << "\n";
+      ok = false;
+    } else if (!set_in(sc.parameters) && !set_in(sc.initial)) {
+      (model.index_of_parameter(st.name) >= 0 ? sc.parameters : sc.initial).push_back({st.name, st.value, at});
+    }
+  }
+  return ok;
+}
+
+// The model file's quasi-velocity rows (Eq. 19) as SpeedRows, for initial: values in the model's
+// own speeds when the compiled formulation's state does not hold them; nullopt when the model has
+// none (a Hadamard form's speeds are rates, which bind_scene reads as such).
+std::optional<SpeedRows> speed_rows_of(const Scene& scene, const CompiledModel& model) {
+  Diagnostics ignored;  // the scene was checked against the model already
+  auto spec = maggi::parse_model(scene.model_path, ignored, &scene.request);
+  if (!spec || spec->quasi_velocities.empty()) return std::nullopt;
+  bool needed = false;
+  for (const auto& w : spec->quasi_velocities) needed = needed || model.index_of_state(w.name) < 0;
+  if (!needed) return std::nullopt;
+  auto shared = std::make_shared<maggi::ModelSpec>(std::move(*spec));
+  SpeedRows rows;
+  for (const auto& w : shared->quasi_velocities) rows.names.push_back(w.name);
+  rows.rows = [shared, names = model.parameter_names](double t, const double* q, const double* p, double* c) {
+    const auto value = [](const GiNaC::ex& e) { return GiNaC::ex_to<GiNaC::numeric>(e.evalf()).to_double(); };
+    GiNaC::exmap at{{shared->t, t}}, rest;
+    for (std::size_t i = 0; i < shared->coordinates.size(); ++i) {
+      at[shared->coordinates[i].q] = q[i];
+      rest[shared->coordinates[i].qd] = 0;
+    }
+    for (const auto& par : shared->parameters)
+      for (std::size_t j = 0; j < names.size(); ++j)
+        if (names[j] == par.name) at[par.sym] = p[j];
+    const std::size_t n = shared->coordinates.size();
+    for (std::size_t b = 0; b < shared->quasi_velocities.size(); ++b) {
+      const GiNaC::ex w = shared->quasi_velocities[b].expr.value.subs(at);  // linear in the q'
+      for (std::size_t i = 0; i < n; ++i) c[b * (n + 1) + i] = value(w.diff(shared->coordinates[i].qd).subs(rest));
+      c[b * (n + 1) + n] = value(w.subs(rest));
+    }
+  };
+  return rows;
 }
 
 }  // namespace
@@ -71,6 +173,11 @@ std::optional<Session> open_session(const SessionRequest& req, int* exit_code) {
   }
 
   if (req.t_end) scene->t_end = *req.t_end;
+  const auto settings = parse_settings(req.settings);
+  if (!settings) {
+    *exit_code = kUsage;
+    return std::nullopt;
+  }
   std::optional<std::string> header;
   std::string name;
   std::optional<maggi::Specialization> specialization;
@@ -122,12 +229,19 @@ std::optional<Session> open_session(const SessionRequest& req, int* exit_code) {
     *exit_code = kCompileFailed;
     return std::nullopt;
   }
-  auto problem = bind_scene(*scene, model, diags, specialization ? &*specialization : nullptr);
+  if (!apply_settings(*settings, *scene, *model)) {
+    *exit_code = kUsage;
+    return std::nullopt;
+  }
+  const auto speed_rows = req.header_path.empty() ? speed_rows_of(*scene, *model) : std::nullopt;
+  auto problem = bind_scene(*scene, model, diags, specialization ? &*specialization : nullptr,
+                            speed_rows ? &*speed_rows : nullptr);
   std::cerr << format(diags);
   if (!problem) {
     *exit_code = kBadInput;
     return std::nullopt;
   }
+  s.formulation_choice = formulation_choice_of(*header);
   s.specialization = std::move(specialization);
   s.scene = std::move(*scene);
   s.problem = std::move(*problem);

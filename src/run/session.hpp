@@ -3,6 +3,7 @@
 #pragma once
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "driver/pipeline.hpp"
 #include "run/compiled_model.hpp"
@@ -38,12 +39,17 @@ struct Session {
   std::optional<maggi::Specialization> specialization;  // what the header was specialized to
   BuildOptions build_options;
   BuildInfo build;
+  // the header's formulation_choice: its formulation and why (what `auto` chose); "" if it does not say
+  std::string formulation_choice;
 };
 
 struct SessionRequest {
   std::string scene_path;
   std::string header_path;  // optional: use this header instead of running the pipeline
   std::optional<double> t_end;  // optional: override the scene's end time
+  // --set NAME=VALUE: a parameter's or an initial value's override (VALUE a number or a constant
+  // expression such as pi/4). Parameters are run-time values of the compiled object: no recompile.
+  std::vector<std::string> settings;
 };
 
 // Prints diagnostics to stderr; on failure sets *exit_code.

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "emit/emit.hpp"
 #include "run/commands.hpp"
 #include "run/integrate.hpp"
 #include "run/report.hpp"
@@ -31,8 +32,14 @@ int simulate_main(int argc, char** argv) {
   std::string csv_path, plot_path, method;
   double rtol = 0, atol = 0, step = -1;
   bool quiet = false;
+  app.set_version_flag("--version", std::string("maggi-gen ") + maggi::kVersion);
+  app.footer(kExitCodesHelp);
   app.add_option("scene", req.scene_path, "scene file (YAML)")->required();
-  app.add_option("-o,--output", csv_path, "write the outputs as CSV");
+  app.add_option("-o,--output", csv_path, "write the outputs as CSV (on a failed integration: the rows up to it)");
+  app.add_option("--set", req.settings,
+                 "NAME=VALUE: set a parameter or an initial value (a number or a constant such as pi/4); "
+                 "repeatable; no recompile")
+      ->allow_extra_args(false);
   app.add_option("--plot", plot_path, "write an SVG plot of the outputs");
   app.add_option("--method", method, "override the scene's integrator: rk4, dopri5, rkf78, bulirsch_stoer, rosenbrock4, cvode_adams, cvode_bdf");
   app.add_option("--rtol", rtol, "override the relative tolerance");
@@ -71,11 +78,21 @@ int simulate_main(int argc, char** argv) {
     return kUsage;
   }
 
-  if (pb.model->n_pivots > 0 && !quiet)
-    std::cerr << sc.path << ": warning: the " << pb.model->formulation_kind << " formulation of model '"
-              << pb.model->name << "' divides by " << fmt::format("{}", fmt::join(pb.model->pivot_names, ", "))
-              << "; the run stops if the trajectory reaches that singular set\n"
-              << "  hint: formulation: null_space (or auto, the default) has none\n";
+  // A singular set the scene asked for (formulation: maggi) is a note, not a warning with a hint to undo it.
+  const bool forced = sc.formulation != "auto";
+  if (pb.model->n_pivots > 0 && !quiet) {
+    std::cerr << sc.path << (forced ? ": note: " : ": warning: ") << "the " << pb.model->formulation_kind
+              << " formulation of model '" << pb.model->name << "' divides by "
+              << fmt::format("{}", fmt::join(pb.model->pivot_names, ", "))
+              << "; the run stops if the trajectory reaches that singular set\n";
+    if (!forced) std::cerr << "  hint: formulation: null_space has none\n";
+  }
+  const std::string formulation =
+      session->formulation_choice.empty() ? pb.model->formulation_kind : session->formulation_choice;
+  std::vector<std::string> comments{
+      fmt::format("maggi-gen {} simulate {}: model {}", maggi::kVersion, sc.path, pb.model->name),
+      "formulation " + formulation, "method " + describe(rs)};
+  for (const auto& item : req.settings) comments.push_back("--set " + item);
 
   ProgressBar bar(pb.t0(), pb.t_end(), "simulate");
   rs.progress = [&bar](double t) { bar.update(t); };
@@ -87,17 +104,28 @@ int simulate_main(int argc, char** argv) {
     bar.finish();
     const std::string what = e.what();
     const char* hint = what.find("singular set") != std::string::npos
-                           ? "remove `formulation: maggi` from the scene (auto takes the null space here)"
+                           ? "this formulation cannot pass its singular set; formulation: null_space integrates through it"
                        : what.find("right-hand side is not finite") != std::string::npos
                            ? "check the parameters (masses and inertias positive) and the initial state"
                            : "tighten the tolerances, reduce the step, or use rosenbrock4 for stiff scenes";
     std::cerr << sc.path << ": error: integration failed: " << what << "\n  hint: " << hint << "\n";
+    if (!csv_path.empty()) {  // the rows up to the failure are kept (integrate cuts off the rest)
+      const Columns cols = output_columns(pb, tr, sc.outputs);
+      comments.push_back(fmt::format("integration failed: {}; the rows end at the last output time before it", what));
+      if (!write_csv(csv_path, cols, comments)) {
+        std::cerr << csv_path << ": error: cannot write the CSV file\n";
+      } else {
+        std::cerr << csv_path << ": note: wrote the " << cols.rows() << " rows up to the failure"
+                  << (cols.rows() ? fmt::format(" (t = {:g} .. {:g})", cols.at(0, 0), cols.at(cols.rows() - 1, 0)) : "")
+                  << "\n";
+      }
+    }
     return kIntegrationFailed;
   }
   bar.finish();
 
   const Columns cols = output_columns(pb, tr, sc.outputs);
-  if (!csv_path.empty() && !write_csv(csv_path, cols)) {
+  if (!csv_path.empty() && !write_csv(csv_path, cols, comments)) {
     std::cerr << csv_path << ": error: cannot write the CSV file\n";
     return kBadInput;
   }
@@ -127,8 +155,8 @@ int simulate_main(int argc, char** argv) {
   }
   if (rs.method == Method::rosenbrock4 || is_cvode(rs.method))
     fmt::print("  jacobian  {}\n", m.jacobian_kind);
-  fmt::print("  formulation {}{}\n", m.formulation_kind,
-             sc.formulation == "auto" ? " (auto: the null space where the model's own form has a singular set)" : "");
+  fmt::print("  formulation {}\n", formulation);
+  if (!req.settings.empty()) fmt::print("  set       {} (--set; parameters and initial values at run time)\n", fmt::join(req.settings, ", "));
   fmt::print("  method    {}\n", describe(rs));
   const bool drifts = m.n_holonomic > 0 || (m.formulation_kind == "null_space" && m.n_constraints > 0);
   if (rs.stabilization != Stabilization::none && !drifts)

@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "driver/pipeline.hpp"
+#include "emit/emit.hpp"
 #include "run/commands.hpp"
 #include "run/free_sled.hpp"
 #include "run/report.hpp"
@@ -146,6 +147,8 @@ int work_precision_main(int argc, char** argv) {
   SessionRequest req;
   std::string out_dir, methods_text;
   int repeats = 0;
+  app.set_version_flag("--version", std::string("maggi-gen ") + maggi::kVersion);
+  app.footer(kExitCodesHelp);
   app.add_option("scene", req.scene_path, "scene file (YAML)")->required();
   app.add_option("-o,--output", out_dir, "write DIR/work-precision.csv and DIR/work-precision.svg");
   app.add_option("--repeats", repeats, "timing repeats per setting (median; default: the scene's, else 5)");

@@ -37,11 +37,18 @@ TEST_CASE("simulate writes CSV named after the model's symbols and an SVG plot",
   fs::remove(csv), fs::remove(svg);
   CHECK(run(maggi::run::simulate_main, {"simulate", source_path("models/scenes/sled_free.yaml"), "-o",
                                         csv.string(), "--plot", svg.string(), "-q"}) == 0);
-  CHECK(first_line(csv) == "t,x,y,phi,v,w,lambda_1,energy,residual_1");
+  CHECK(first_line(csv).rfind("# maggi-gen ", 0) == 0);  // comment lines: the command, formulation, method
   std::ifstream in(csv);
-  std::size_t rows = 0;
-  for (std::string line; std::getline(in, line);) ++rows;
-  CHECK(rows == 202);  // header + t = 0, 0.1, ..., 20
+  std::size_t rows = 0, comments = 0;
+  std::string header;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("# ", 0) == 0) ++comments;
+    else if (header.empty()) header = line;
+    else ++rows;
+  }
+  CHECK(header == "t,x,y,phi,v,w,lambda_1,energy,residual_1");
+  CHECK(comments == 3);
+  CHECK(rows == 201);  // t = 0, 0.1, ..., 20
   CHECK(first_line(svg).rfind("<svg", 0) == 0);
 }
 

@@ -30,6 +30,11 @@ struct ExprError {
 
 std::variant<GiNaC::ex, ExprError> parse_expression(const std::string& text, const ExprContext& ctx);
 
+// A constant expression (numbers, pi, + - * / ^, the functions): parameter defaults and a scene's
+// fixed: values such as `pi/10` or `9.81*2`, kept exact (rationals, pi). An error when it names
+// anything else or is not a finite real number.
+std::variant<GiNaC::ex, ExprError> parse_constant(const std::string& text);
+
 // The closest declared name, for "did you mean" hints; empty when nothing is close.
 std::string closest_name(const std::string& name, const ExprContext& ctx);
 
