@@ -89,7 +89,10 @@ bool apply_settings(const std::vector<Setting>& settings, Scene& sc, const Compi
     const SourceLoc at{"--set " + st.name, 0, 0};
     const auto set_in = [&](std::vector<NamedValue>& list) {
       for (auto& nv : list)
-        if (nv.name == st.name) return nv.value = st.value, true;
+        if (nv.name == st.name) {
+          nv.value = st.value;
+          return true;
+        }
       return false;
     };
     bool fixed = false;
