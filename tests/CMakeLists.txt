@@ -98,6 +98,9 @@ add_test(NAME simplify_never_worse
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/simplify_never_worse.sh $<TARGET_FILE:maggi-gen> ${PROJECT_SOURCE_DIR})
 add_test(NAME latex_sled_golden
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/latex_golden.sh $<TARGET_FILE:maggi-gen> ${PROJECT_SOURCE_DIR})
+# The installed package: find_package + maggi_add_model in examples/downstream, against a temporary prefix.
+add_test(NAME install_downstream
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/install_downstream.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 if(PDFLATEX)
   add_test(NAME latex_document_compiles
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/latex_compiles.sh $<TARGET_FILE:maggi-gen> ${PROJECT_SOURCE_DIR} ${PDFLATEX})

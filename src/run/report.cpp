@@ -167,8 +167,9 @@ std::vector<double> nice_ticks(double lo, double hi, int n) {
 
 }  // namespace
 
-std::string csv_text(const Columns& c) {
+std::string csv_text(const Columns& c, const std::vector<std::string>& comments) {
   std::string s;
+  for (const auto& line : comments) s += "# " + line + "\n";
   for (std::size_t j = 0; j < c.names.size(); ++j) s += (j ? "," : "") + c.names[j];
   s += "\n";
   for (std::size_t r = 0; r < c.rows(); ++r) {
@@ -459,7 +460,9 @@ std::string loglog_plot_svg(const std::vector<Series>& series, const std::string
   return s;
 }
 
-bool write_csv(const std::string& path, const Columns& c) { return write_text(path, csv_text(c)); }
+bool write_csv(const std::string& path, const Columns& c, const std::vector<std::string>& comments) {
+  return write_text(path, csv_text(c, comments));
+}
 bool write_time_plot(const std::string& path, const Columns& c, const std::string& title) {
   return write_text(path, time_plot_svg(c, title));
 }

@@ -44,9 +44,10 @@ template <class S> ResidualMaxima residual_maxima(const Problem& pb, const Traje
 template <class S> double max_residual(const Problem& pb, const Trajectory<S>& tr);
 
 // The texts the writers below write (write_all_atomically puts several outputs down together).
-std::string csv_text(const Columns& c);
+// `comments`: lines written first, each prefixed "# " (what produced the table, e.g. the formulation).
+std::string csv_text(const Columns& c, const std::vector<std::string>& comments = {});
 std::string time_plot_svg(const Columns& c, const std::string& title);
-bool write_csv(const std::string& path, const Columns& c);
+bool write_csv(const std::string& path, const Columns& c, const std::vector<std::string>& comments = {});
 // One panel per column (t excluded) against t, labelled with its name: energy as the relative drift
 // (E - E0)/|E0|, residuals as magnitudes on a log scale; above them the x-y path when the columns
 // include x and y (a planar position).

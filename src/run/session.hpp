@@ -3,6 +3,7 @@
 #pragma once
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "driver/pipeline.hpp"
 #include "run/compiled_model.hpp"
@@ -51,6 +52,8 @@ struct Session {
   BuildInfo build;
   std::string backend;         // "compiled" or "interpreted" (the tape evaluator)
   std::string backend_reason;  // why, for the summary (a background compile, a damaged entry, ...)
+  // the header's formulation_choice: its formulation and why (what `auto` chose); "" if it does not say
+  std::string formulation_choice;
 };
 
 struct SessionRequest {
@@ -70,6 +73,9 @@ struct SessionRequest {
   std::string method;
   bool jacobian = false;
   bool long_double = false;
+  // --set NAME=VALUE: a parameter's or an initial value's override (VALUE a number or a constant
+  // expression such as pi/4). Parameters are run-time values of the compiled object: no recompile.
+  std::vector<std::string> settings;
 };
 
 // "auto", "compiled", "interpreted"; else nullopt.
