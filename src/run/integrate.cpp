@@ -1,5 +1,6 @@
 #include "run/integrate.hpp"
 #include "run/cvode.hpp"
+#include "run/detail/hermite.hpp"
 #include "run/singular_monitor.hpp"
 #include "run/stabilization.hpp"
 
@@ -239,6 +240,86 @@ void run_dense(Stepper& st, Sys sys, State& x, const std::vector<S>& times, Reco
   }
 }
 
+// Free steps (RunSettings::free_steps): `step` advances (t, x) by one accepted step and leaves
+// dxdt = f(t, x) at the new node; the outputs are the Hermite interpolant through the last m
+// nodes (detail/hermite.hpp), taken once the interval holding them is central in the window.
+// With projection each node is projected (and f recomputed there) and so are the outputs.
+template <class S, class Sys, class State, class Step>
+void run_free(Sys sys, State& x, const std::vector<S>& times, Recorder<S>& rec, const RunSettings& rs,
+              Stabilizer<S>& stab, Step step) {
+  detail::HermiteWindow<S> win(detail::hermite_nodes(order_of(rs.method)), int(x.size()));
+  State dxdt = x, y = x;
+  S t = times.front();
+  const S t_end = times.back();
+  rec(x, t);
+  sys(x, dxdt, t);
+  win.add(t, &x[0], &dxdt[0]);
+  std::size_t k = 1;
+  const auto emit = [&](bool finished) {
+    const S until = win.ready_until(finished);
+    for (; k < times.size() && times[k] <= until + time_tolerance(times[k]); ++k) {
+      if (finished && k + 1 == times.size()) {
+        rec(x, times[k]);  // t_end is the last node
+        continue;
+      }
+      win.evaluate(times[k], &y[0]);
+      if (stab.projection()) stab.project(times[k], &y[0]);
+      rec(y, times[k]);
+    }
+  };
+  while (t_end - t > time_tolerance(t_end)) {
+    step(x, dxdt, t);
+    if (stab.projection() && stab.project(t, &x[0])) sys(x, dxdt, t);
+    win.add(t, &x[0], &dxdt[0]);
+    emit(false);
+  }
+  emit(true);
+}
+
+// Fixed free steps: N equal steps of at most rs.step over [t0, t_end]; `fsal` steppers update
+// dxdt themselves.
+template <bool fsal, class S, class Stepper, class Sys, class State>
+void run_free_fixed(Stepper& st, Sys sys, State& x, const std::vector<S>& times, Recorder<S>& rec,
+                    RunStats& stats, const RunSettings& rs, Stabilizer<S>& stab) {
+  const S t0 = times.front(), len = times.back() - t0;
+  const long n = std::max(1L, long(std::ceil(double(len / S(rs.step)) - 1e-9)));
+  const S h = len / S(n);
+  long j = 0;
+  run_free(sys, x, times, rec, rs, stab, [&](State& xs, State& dxdt, S& t) {
+    st.do_step(sys, xs, dxdt, t, h);
+    t = ++j == n ? times.back() : t0 + S(j) * h;
+    if (!fsal) sys(xs, dxdt, t);
+    ++stats.steps;
+    check_steps(stats.steps, rs, double(t));
+  });
+}
+
+// Error-controlled free steps (rkf78): the derivative at the node is the one try_step starts from.
+template <class S, class Stepper, class Sys, class State>
+void run_free_controlled(Stepper& st, Sys sys, State& x, const std::vector<S>& times, Recorder<S>& rec,
+                         RunStats& stats, const RunSettings& rs, S dt, Stabilizer<S>& stab) {
+  stats.rejected = 0;
+  const S t_end = times.back();
+  run_free(sys, x, times, rec, rs, stab, [&](State& xs, State& dxdt, S& t) {
+    for (;;) {
+      const bool cut = dt >= t_end - t;
+      S h = cut ? t_end - t : dt;
+      if (st.try_step(sys, xs, dxdt, t, h) == odeint::success) {
+        ++stats.steps;
+        if (cut) t = t_end;
+        dt = cut ? std::max(dt, h) : h;
+        check_steps(stats.steps, rs, double(t));
+        break;
+      }
+      ++stats.rejected;
+      dt = h;
+      if (dt < time_tolerance(t))
+        throw IntegrationError(fmt::format("step size underflow at t = {:.6g}", double(t)), double(t));
+    }
+    sys(xs, dxdt, t);
+  });
+}
+
 template <class S, class State>
 void explicit_method(Evaluator<S>& ev, const RunSettings& rs, State& x, const std::vector<S>& times,
                      Recorder<S>& rec, RunStats& stats) {
@@ -250,15 +331,21 @@ void explicit_method(Evaluator<S>& ev, const RunSettings& rs, State& x, const st
   switch (rs.method) {
     case Method::rk4: {
       odeint::runge_kutta4<State, S, State, S> st;
-      run_fixed(st, sys, x, times, rec, stats, rs, stab);
+      if (rs.free_steps)
+        run_free_fixed<false>(st, sys, x, times, rec, stats, rs, stab);
+      else
+        run_fixed(st, sys, x, times, rec, stats, rs, stab);
       return;
     }
     case Method::dopri5: {
       using Dopri = odeint::runge_kutta_dopri5<State, S, State, S>;
-      if (rs.step > 0) {
+      if (rs.step > 0 && rs.free_steps) {
+        Dopri st;
+        run_free_fixed<true>(st, sys, x, times, rec, stats, rs, stab);
+      } else if (rs.step > 0) {
         Dopri st;
         run_fixed(st, sys, x, times, rec, stats, rs, stab);
-      } else if (rs.dense) {
+      } else if (rs.dense || rs.free_steps) {
         auto st = odeint::make_dense_output(atol, rtol, Dopri());
         run_dense(st, sys, x, times, rec, stats, rs, dt0(), stab);
       } else {
@@ -269,9 +356,15 @@ void explicit_method(Evaluator<S>& ev, const RunSettings& rs, State& x, const st
     }
     case Method::rkf78: {
       using Rkf = odeint::runge_kutta_fehlberg78<State, S, State, S>;
-      if (rs.step > 0) {
+      if (rs.step > 0 && rs.free_steps) {
+        Rkf st;
+        run_free_fixed<false>(st, sys, x, times, rec, stats, rs, stab);
+      } else if (rs.step > 0) {
         Rkf st;
         run_fixed(st, sys, x, times, rec, stats, rs, stab);
+      } else if (rs.free_steps) {
+        auto st = odeint::make_controlled(atol, rtol, Rkf());
+        run_free_controlled(st, sys, x, times, rec, stats, rs, dt0(), stab);
       } else {
         auto st = odeint::make_controlled(atol, rtol, Rkf());
         run_controlled(st, sys, x, times, rec, stats, rs, dt0(), stab);
@@ -280,7 +373,7 @@ void explicit_method(Evaluator<S>& ev, const RunSettings& rs, State& x, const st
     }
     case Method::bulirsch_stoer: {
       if (rs.step > 0) throw IntegrationError("bulirsch_stoer has no fixed-step mode", double(times.front()));
-      if (rs.dense) {
+      if (rs.dense || rs.free_steps) {
         // control_interpolation: the error of the dense-output polynomial is controlled too
         odeint::bulirsch_stoer_dense_out<State, S, State, S> st(atol, rtol, S(1), S(1), S(0), true);
         run_dense(st, sys, x, times, rec, stats, rs, dt0(), stab);
@@ -311,7 +404,7 @@ void rosenbrock_method(Evaluator<S>& ev, const RunSettings& rs, ublas::vector<S>
     return;
   }
   const S dt = initial_step<S>(sys, x, times.front(), times.back(), rs);
-  if (rs.dense) {
+  if (rs.dense || rs.free_steps) {
     odeint::rosenbrock4_dense_output<odeint::rosenbrock4_controller<Ros>> st(
         odeint::rosenbrock4_controller<Ros>(atol, rtol));
     run_dense(st, system, x, times, rec, stats, rs, dt, stab);

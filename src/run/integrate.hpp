@@ -16,6 +16,11 @@ struct RunSettings {
   double step = 0;             // > 0: fixed steps of at most this size (any method)
   long max_steps = 20'000'000;
   bool dense = true;           // dopri5/rosenbrock4: dense output (else step onto each output time)
+  // the steps do not see the output grid: rkf78 steps freely, fixed steps of rs.step divide
+  // t_end - t0 (not each output interval), and the outputs come from Hermite interpolation of the
+  // method's order through the accepted steps (detail/hermite.hpp); dense-output methods use
+  // theirs (as with dense). rosenbrock4 at fixed steps keeps the steps cut at the outputs.
+  bool free_steps = false;
   std::function<void(double t)> progress;  // called at each output time; may be empty
   // drift control (src/run/stabilization.hpp): Baumgarte terms in the rhs, or a projection onto
   // the constraint manifold after each accepted step; alpha > 0 overrides the gain rule

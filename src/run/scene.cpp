@@ -352,8 +352,6 @@ std::optional<Scene> load_scene(const std::string& path, Diagnostics& diags) {
   auto& wp = sc->work_precision;
   if (wp.rtols.empty())
     for (int e = 3; e <= 13; ++e) wp.rtols.push_back(std::pow(10.0, -e));
-  if (wp.steps_per_output.empty())
-    for (int k = 1; k <= 512; k *= 2) wp.steps_per_output.push_back(k);
   return sc;
 }
 

@@ -51,7 +51,7 @@ struct WorkPrecisionSpec {
   std::vector<Method> methods{std::begin(kAllMethods), std::end(kAllMethods)};
   std::vector<double> rtols;        // adaptive sweep; default 1e-3 .. 1e-13
   double atol_ratio = 1e-3;         // atol = atol_ratio * rtol (as the SciPy baseline)
-  std::vector<int> steps_per_output;  // fixed-step sweep; default 1, 2, 4, ..., 512
+  std::vector<int> steps_per_output;  // fixed-step sweep; empty: steps of 16 .. 1/512 output intervals
   int repeats = 5;
   IntegratorSpec reference{Method::rkf78, 1e-17, 1e-17, 0, 200'000'000};  // run in long double
 };

@@ -60,14 +60,21 @@ Accuracy compare(const Problem& pb, const Trajectory<double>& tr, const Referenc
 
 namespace {
 
-std::vector<RunSettings> settings_for(const Scene& sc, Method m) {
+std::vector<RunSettings> settings_for(const Scene& sc, const Problem& pb, Method m) {
   std::vector<RunSettings> out;
   const auto& wp = sc.work_precision;
   if (m == Method::rk4) {
-    for (int k : wp.steps_per_output) {
+    // free steps (not cut at the outputs): by default from 16 output intervals per step, the
+    // coarse end, down to 512 steps per output interval
+    std::vector<double> steps;
+    for (int k : wp.steps_per_output) steps.push_back(sc.output_interval / k);
+    if (steps.empty())
+      for (int e = 4; e >= -9; --e) steps.push_back(sc.output_interval * std::ldexp(1.0, e));
+    for (double h : steps) {
+      if (h > pb.t_end() - pb.t0()) continue;
       RunSettings rs;
       rs.method = m;
-      rs.step = sc.output_interval / k;
+      rs.step = h;
       out.push_back(rs);
     }
   } else {
@@ -100,8 +107,9 @@ std::vector<WorkPrecisionRow> sweep(const Scene& sc, const Problem& pb, const Re
   std::vector<WorkPrecisionRow> rows;
   Trajectory<double> tr;
   for (Method m : opt.methods) {
-    for (RunSettings rs : settings_for(sc, m)) {
+    for (RunSettings rs : settings_for(sc, pb, m)) {
       rs.max_steps = sc.integrator.max_steps;
+      rs.free_steps = true;  // the output grid does not limit any method's step (issue 18 item 1)
       // the scene's drift control applies to every row (the reference, a tight long-double run,
       // is left unstabilized: on the exact solution the corrections vanish)
       rs.stabilization = sc.stabilization.method, rs.baumgarte_alpha = sc.stabilization.alpha;

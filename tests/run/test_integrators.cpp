@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <new>
 
+#include "run/detail/hermite.hpp"
 #include "run/free_sled.hpp"
 #include "run/integrate.hpp"
 #include "run/work_precision.hpp"
@@ -224,4 +225,63 @@ TEST_CASE("integration allocates nothing per step", "[integrators]") {
     else
       CHECK(a2 == a1);
   }
+}
+
+TEST_CASE("Hermite output: the interpolation error follows Hermite's remainder", "[integrators]") {
+  // x = (sin t, e^(t/2)) on equal steps h from t = 1: at the middle of the window's central
+  // interval the error is at most interpolation_bound(m, h) * max |x^(2m)| (max |x^(2m)| <=
+  // e^(t/2) <= e on [1, 2]; the factor 1.01 is rounding), and halving h divides it by 2^(2m) (order within 0.3).
+  using maggi::run::detail::HermiteWindow;
+  for (int m : {2, 3, 4}) {
+    double err[2] = {0, 0};
+    for (int level = 0; level < 2; ++level) {
+      const double h = 0.2 / (1 << level);
+      HermiteWindow<double> win(m, 2);
+      for (int j = 0; j < m; ++j) {
+        const double t = 1 + j * h, x[2] = {std::sin(t), std::exp(t / 2)}, f[2] = {std::cos(t), std::exp(t / 2) / 2};
+        win.add(t, x, f);
+      }
+      const double t = 1 + ((m - 1) / 2 + 0.5) * h;
+      double y[2];
+      win.evaluate(t, y);
+      err[level] = std::max(std::abs(y[0] - std::sin(t)), std::abs(y[1] - std::exp(t / 2)));
+      CHECK(err[level] <= 1.01 * maggi::run::detail::interpolation_bound(m, h) * std::exp(1.0));
+    }
+    INFO("m = " << m << ": " << err[0] << " -> " << err[1]);
+    CHECK(std::abs(std::log2(err[0] / err[1]) - 2 * m) < 0.3);
+  }
+}
+
+TEST_CASE("free steps: cost and error do not depend on the output interval", "[integrators]") {
+  // With free_steps the step sequence never sees the output grid, and the state at a time t is
+  // the Hermite interpolant of one window of steps whatever else is on the grid: for outputs
+  // every 2.0 and every 0.05 the same steps and rhs evaluations (exactly), and at the times both
+  // grids hold the same states to 1e-14 (the grids' times differ by rounding, k * 0.05 vs j * 2,
+  // times |x'| < 10). Stepping onto each output (free_steps off) makes rkf78's cost grow with the
+  // grid and its states differ at the level of its error (> 1e-12 here).
+  const FreeSledCase coarse_grid = free_sled_case(2.0), fine_grid = free_sled_case(0.05);
+  const int n = coarse_grid.pb.model->n_state;
+  const auto difference = [&](const RunSettings& rs, RunStats& coarse, RunStats& fine) {
+    Trajectory<double> a, b;
+    coarse = integrate(coarse_grid.pb, rs, a);
+    fine = integrate(fine_grid.pb, rs, b);
+    double d = 0;
+    for (std::size_t k = 0; k < a.t.size(); ++k)
+      for (int i = 0; i < n; ++i) d = std::max(d, std::abs(a.row(k)[i] - b.row(40 * k)[i]));
+    return d;
+  };
+  for (RunSettings rs : {adaptive(Method::rkf78, 1e-10, 1e-13), fixed(Method::rk4, 0.03), fixed(Method::dopri5, 0.03)}) {
+    rs.free_steps = true;
+    RunStats coarse, fine;
+    const double d = difference(rs, coarse, fine);
+    INFO(name_of(rs.method) << ": rhs " << coarse.rhs_evals << " vs " << fine.rhs_evals << ", states differ by " << d);
+    CHECK(coarse.rhs_evals == fine.rhs_evals);
+    CHECK(coarse.steps == fine.steps);
+    CHECK(d <= 1e-14);
+  }
+  RunStats coarse, fine;
+  const double d = difference(adaptive(Method::rkf78, 1e-10, 1e-13), coarse, fine);
+  INFO("stepping onto the outputs: rhs " << coarse.rhs_evals << " vs " << fine.rhs_evals << ", states differ by " << d);
+  CHECK(fine.rhs_evals > 5 * coarse.rhs_evals);
+  CHECK(d > 1e-12);
 }
