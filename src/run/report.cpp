@@ -213,7 +213,8 @@ bool write_time_plot(const std::string& path, const Columns& c, const std::strin
 }
 
 bool write_loglog_plot(const std::string& path, const std::vector<Series>& series,
-                       const std::string& title, const std::string& xlabel, const std::string& ylabel) {
+                       const std::string& title, const std::string& xlabel, const std::string& ylabel,
+                       double floor) {
   const double W = 720, H = 480, left = 70, right = 150, top = 40, bottom = 50;
   const double pw = W - left - right, ph = H - top - bottom;
   double xlo = 1e300, xhi = -1e300, ylo = 1e300, yhi = -1e300;
@@ -248,6 +249,12 @@ bool write_loglog_plot(const std::string& path, const std::vector<Series>& serie
                    xml_escape(xlabel));
   s += fmt::format("<text transform=\"translate(16,{}) rotate(-90)\" text-anchor=\"middle\">{}</text>\n",
                    top + ph / 2, xml_escape(ylabel));
+  if (floor > 0 && std::log10(floor) >= ylo && std::log10(floor) <= yhi) {
+    s += fmt::format("<line x1=\"{0}\" x2=\"{1}\" y1=\"{2:.2f}\" y2=\"{2:.2f}\" stroke=\"#888\" stroke-dasharray=\"6,4\"/>\n",
+                     left, left + pw, Y(floor));
+    s += fmt::format("<text x=\"{}\" y=\"{:.2f}\" font-size=\"10\" fill=\"#555\">reference floor (hollow: not resolved)</text>\n",
+                     left + 4, Y(floor) - 3);
+  }
   for (std::size_t k = 0; k < series.size(); ++k) {
     const auto& sr = series[k];
     const char* col = kPalette[k % 8];
@@ -255,7 +262,11 @@ bool write_loglog_plot(const std::string& path, const std::vector<Series>& serie
     for (std::size_t i = 0; i < sr.x.size(); ++i) {
       if (!(sr.x[i] > 0) || !(sr.y[i] > 0) || !std::isfinite(sr.x[i]) || !std::isfinite(sr.y[i])) continue;
       pts += fmt::format("{:.2f},{:.2f} ", X(sr.x[i]), Y(sr.y[i]));
-      marks += fmt::format("<circle cx=\"{:.2f}\" cy=\"{:.2f}\" r=\"3\" fill=\"{}\"/>\n", X(sr.x[i]), Y(sr.y[i]), col);
+      if (floor > 0 && sr.y[i] <= floor)  // at the reference floor: hollow, not accuracy
+        marks += fmt::format("<circle cx=\"{:.2f}\" cy=\"{:.2f}\" r=\"3\" fill=\"white\" stroke=\"{}\"/>\n",
+                             X(sr.x[i]), Y(sr.y[i]), col);
+      else
+        marks += fmt::format("<circle cx=\"{:.2f}\" cy=\"{:.2f}\" r=\"3\" fill=\"{}\"/>\n", X(sr.x[i]), Y(sr.y[i]), col);
     }
     s += fmt::format("<polyline fill=\"none\" stroke=\"{}\" stroke-width=\"1.8\" points=\"{}\"/>\n", col, pts);
     s += marks;

@@ -51,9 +51,11 @@ struct Series {
   std::vector<double> x, y;  // plotted as log10
 };
 // Log-log lines (work-precision): x axis wall time, y axis error.
+// floor > 0: points with y <= floor are drawn hollow, at a dashed line labelled "reference floor"
+// (their error is not resolved by the reference).
 bool write_loglog_plot(const std::string& path, const std::vector<Series>& series,
                        const std::string& title, const std::string& xlabel,
-                       const std::string& ylabel);
+                       const std::string& ylabel, double floor = 0);
 
 // A bar on stderr, drawn only when stderr is a terminal and the run has taken over ~1 s.
 class ProgressBar {

@@ -40,6 +40,33 @@ Reference make_reference(const Scene& sc, const Problem& pb, std::string* why) {
     ref.kind = fmt::format("long double {} rtol {:g} atol {:g}", name_of(rs.method), rs.rtol, rs.atol);
   }
   ref.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  // the check: another family where one runs in long double (the closed form and rkf78 against
+  // Bulirsch-Stoer extrapolation, anything else against rkf78); a stiff reference (rosenbrock4)
+  // against itself at 100x the tolerance, which over- rather than under-states its error
+  RunSettings check = RunSettings::from(sc.work_precision.reference);
+  check.dense = false;
+  const Method primary = sc.analytic.empty() ? check.method : Method::rkf78;
+  if (primary == Method::rkf78)
+    check.method = Method::bulirsch_stoer;
+  else if (primary == Method::rosenbrock4)
+    check.rtol *= 100, check.atol *= 100;
+  else
+    check.method = Method::rkf78;
+  if (check.method == Method::bulirsch_stoer) check.dense = true;  // its interpolation error is controlled
+  Trajectory<long double> ct;
+  integrate(pb, check, ct);
+  const auto ce = energies(pb, ct);
+  const std::size_t n = std::size_t(ref.n_state), nt = pb.times.size();
+  for (std::size_t k = 0; k < nt; ++k) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const double e = double(std::abs(ct.x[k * n + i] - ref.x[k * n + i]));
+      ref.error_max = std::max(ref.error_max, e);
+      if (k + 1 == nt) ref.error_final = std::max(ref.error_final, e);
+    }
+    if (std::isfinite(ce[k])) ref.error_energy = std::max(ref.error_energy, std::abs(ce[k] - ref.energy[k]));
+  }
+  ref.check_kind = fmt::format("long double {} rtol {:g} atol {:g}", name_of(check.method), check.rtol, check.atol);
   return ref;
 }
 
@@ -97,7 +124,7 @@ void print_row(const WorkPrecisionRow& r) {
   fmt::print("{:<12} {:<11} {:>10.3e} {:>10.3e} {:>10.3f} {:>9} {:>7} {:>8} {:>9.2e} {:>9.2e}  {}\n",
              name_of(r.method), setting_text(r), r.acc.max_error, r.acc.final_error, r.wall_s * 1e3,
              r.stats.rhs_evals, r.stats.jacobian_evals, r.stats.steps, r.acc.residual,
-             r.acc.energy_drift, r.status);
+             r.acc.energy_drift, r.status == "ok" && r.max_at_floor ? "ok, at the reference floor" : r.status);
 }
 
 }  // namespace
@@ -127,6 +154,8 @@ std::vector<WorkPrecisionRow> sweep(const Scene& sc, const Problem& pb, const Re
         std::sort(walls.begin(), walls.end());
         row.wall_s = walls[walls.size() / 2];
         row.acc = compare(pb, tr, ref);
+        row.max_at_floor = row.acc.max_error <= kFloorFactor * ref.error_max;
+        row.final_at_floor = row.acc.final_error <= kFloorFactor * ref.error_final;
         too_slow = row.wall_s > opt.max_seconds_per_run;
       } catch (const IntegrationError& e) {
         row.acc.max_error = row.acc.final_error = std::numeric_limits<double>::infinity();
@@ -143,7 +172,7 @@ std::vector<WorkPrecisionRow> sweep(const Scene& sc, const Problem& pb, const Re
 double time_to_reach(const std::vector<WorkPrecisionRow>& rows, Method m, double level) {
   double best = -1;
   for (const auto& r : rows)
-    if (r.method == m && r.status == "ok" && r.acc.max_error <= level && (best < 0 || r.wall_s < best))
+    if (r.method == m && r.status == "ok" && !r.max_at_floor && r.acc.max_error <= level && (best < 0 || r.wall_s < best))
       best = r.wall_s;
   return best;
 }
@@ -213,6 +242,11 @@ int work_precision_main(int argc, char** argv) {
   fmt::print("  jacobian   {} (rosenbrock4, cvode_adams, cvode_bdf)\n", pb.model->jacobian_kind);
   fmt::print("  reference  {} ({:.3f} s{})\n", ref.kind, ref.wall_s,
              ref.stats.steps ? fmt::format(", {} steps", ref.stats.steps) : "");
+  fmt::print("  check      {}: differs from the reference by {:.2e} (max over the grid), {:.2e} (t_end),\n"
+             "             {:.2e} (energy); errors below {:g}x that are at the reference floor\n",
+             ref.check_kind, ref.error_max, ref.error_final, ref.error_energy, kFloorFactor);
+  fmt::print("  steps      free: no method's step is cut at the outputs; rkf78 and fixed steps reach them by\n"
+             "             Hermite interpolation of the method's order (src/run/detail/hermite.hpp)\n");
   fmt::print("  error = max |x - x_ref| over the grid and all states; wall = median of {} runs\n\n", opt.repeats);
   fmt::print("{:<12} {:<11} {:>10} {:>10} {:>10} {:>9} {:>7} {:>8} {:>9} {:>9}  {}\n", "method", "setting",
              "max_err", "final_err", "wall_ms", "rhs", "jac", "steps", "residual", "energy", "status");
@@ -233,12 +267,14 @@ int work_precision_main(int argc, char** argv) {
     const std::string csv = out_dir + "/work-precision.csv", svg = out_dir + "/work-precision.svg";
     std::string out =
         "method,rtol,atol,step,max_error,final_error,wall_s,rhs_evals,jacobian_evals,steps,rejected,"
-           "residual,energy_drift,status\n";
+           "residual,energy_drift,status,max_at_floor,final_at_floor,ref_error_max,ref_error_final\n";
     for (const auto& r : rows)
-      out += fmt::format("{},{:g},{:g},{:.17g},{:.6e},{:.6e},{:.6e},{},{},{},{},{:.3e},{:.3e},{}\n", name_of(r.method),
+      out += fmt::format("{},{:g},{:g},{:.17g},{:.6e},{:.6e},{:.6e},{},{},{},{},{:.3e},{:.3e},{},{},{},{:.3e},{:.3e}\n",
+                         name_of(r.method),
                          r.rtol, r.atol, r.step, r.acc.max_error, r.acc.final_error, r.wall_s, r.stats.rhs_evals,
                          r.stats.jacobian_evals, r.stats.steps, r.stats.rejected, r.acc.residual,
-                         r.acc.energy_drift, r.status == "ok" ? "ok" : "failed");
+                         r.acc.energy_drift, r.status == "ok" ? "ok" : "failed", int(r.max_at_floor),
+                         int(r.final_at_floor), ref.error_max, ref.error_final);
     std::string error;
     if (!maggi::write_atomically(csv, out, error)) {
       std::cerr << csv << ": error: cannot write: " << error << "\n";
@@ -252,7 +288,7 @@ int work_precision_main(int argc, char** argv) {
       series.push_back(s);
     }
     if (!write_loglog_plot(svg, series, fmt::format("work-precision: {} ({})", pb.model->name, sc.path),
-                           "wall time per run (s)", "max error over the grid")) {
+                           "wall time per run (s)", "max error over the grid", kFloorFactor * ref.error_max)) {
       std::cerr << svg << ": error: cannot write the plot\n";
       return kBadInput;
     }

@@ -1,6 +1,7 @@
 // Work-precision: each method over a sweep of tolerances (or step sizes) against a reference
 // trajectory -- the scene's closed form where it has one, else a long-double run at tolerance
-// 1e-17 by default (rkf78, or the scene's work_precision.reference).
+// 1e-17 by default (rkf78, or the scene's work_precision.reference) -- whose own error is
+// estimated by a second reference from another method family.
 #pragma once
 #include <string>
 #include <vector>
@@ -16,7 +17,13 @@ struct Reference {
   std::vector<double> energy;  // T along the reference
   double wall_s = 0;
   RunStats stats;
+  // A second reference of another method family (rosenbrock4: the same at 100x the tolerance,
+  // the only long-double implicit method) and the two's difference, the estimate of the
+  // reference's own error: errors within kFloorFactor of it are not resolved.
+  std::string check_kind;
+  double error_max = 0, error_final = 0, error_energy = 0;
 };
+inline constexpr double kFloorFactor = 10;
 
 // Throws IntegrationError if the reference run fails; sets *why and returns an empty kind if the
 // scene's analytic solution does not apply.
@@ -37,6 +44,7 @@ struct WorkPrecisionRow {
   double wall_s = 0;                    // median over repeats
   RunStats stats;
   std::string status = "ok";            // or why the run failed
+  bool max_at_floor = false, final_at_floor = false;  // within kFloorFactor of the reference's error
 };
 
 struct SweepOptions {
