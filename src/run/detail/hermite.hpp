@@ -4,12 +4,13 @@
 //
 // With m nodes the polynomial has degree 2m - 1 and its error is (Hermite's remainder)
 //   x(t) - H(t) = x^(2m)(xi) / (2m)! * prod_j (t - t_j)^2,
-// i.e. O(h^(2m)) for steps of size h. m = ceil(p / 2) for a method of global order p keeps the
-// interpolation error of the method's order (rk4: m = 2, cubic, h^4; dopri5: m = 3, h^6;
-// rkf78: m = 4, degree 7, h^8). The interval holding t is kept central in the window where the
-// steps allow it (the remainder's product is smallest there): on steps of equal size h and t in
-// the middle of the central interval, prod_j (t - t_j)^2 = 0.316 h^8 for m = 4 and 0.0625 h^4 for
-// m = 2 (bounds in interpolation_bound below).
+// i.e. O(h^(2m)) for steps of size h. m = ceil(p / 2) would match a method of global order p;
+// the constant matters as much: on the free sled at rkf78's steps at rtol 1e-14 (h ~ 0.12) the
+// degree-7 interpolant (m = 4) was 1.1e-11 off while the steps' own error was 2.2e-14 at t_end,
+// so m = ceil(p / 2) + 2 nodes are used (rk4: 4 nodes, degree 7; dopri5: 5; rkf78: 6, degree 11,
+// O(h^12)), which brought the max over the grid to the error at t_end (2.2e-14). The interval
+// holding t is kept central in the window where the steps allow it (the remainder's product is
+// smallest there); interpolation_bound below is the remainder's factor for equal steps.
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -77,8 +78,8 @@ template <class S> class HermiteWindow {
   mutable std::vector<S> z_, c_;
 };
 
-// Nodes for a method of global order p (0: variable order, treated as 8).
-inline int hermite_nodes(int order) { return std::max(2, ((order > 0 ? order : 8) + 1) / 2); }
+// Nodes for a method of global order p (0: variable order, treated as 8): ceil(p / 2) + 2.
+inline int hermite_nodes(int order) { return ((order > 0 ? order : 8) + 1) / 2 + 2; }
 
 // prod_j (t - t_j)^2 / (2m)! for m equal steps h and t in the middle of the central interval:
 // multiplied by max |x^(2m)| it bounds the interpolation error.
