@@ -36,7 +36,9 @@ def fmt(ms):
 def main():
     maggi_csv, scipy_csv = sys.argv[1], sys.argv[2]
     with open(maggi_csv) as fh:
-        maggi = best_times(list(csv.DictReader(fh)), "rhs_evals", lambda r: r["status"] == "ok")
+        # skip the '#' line (scene, load); rows at the reference floor are not accuracy
+        maggi = best_times(list(csv.DictReader(l for l in fh if not l.startswith("#"))), "rhs_evals",
+                           lambda r: r["status"] == "ok" and r.get("max_at_floor", "0") == "0")
     with open(scipy_csv) as fh:
         scipy = best_times(list(csv.DictReader(fh)), "nfev", lambda r: r["success"] == "True")
     g = lambda d, m, l: d[(m, l)][0] if (m, l) in d else None

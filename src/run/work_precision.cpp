@@ -6,7 +6,9 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <cstdio>
 #include <limits>
+#include <thread>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -153,6 +155,7 @@ std::vector<WorkPrecisionRow> sweep(const Scene& sc, const Problem& pb, const Re
         }
         std::sort(walls.begin(), walls.end());
         row.wall_s = walls[walls.size() / 2];
+        row.wall_min_s = walls.front(), row.wall_max_s = walls.back();
         row.acc = compare(pb, tr, ref);
         row.max_at_floor = row.acc.max_error <= kFloorFactor * ref.error_max;
         row.final_at_floor = row.acc.final_error <= kFloorFactor * ref.error_final;
@@ -265,16 +268,27 @@ int work_precision_main(int argc, char** argv) {
   if (!out_dir.empty()) {
     std::filesystem::create_directories(out_dir);
     const std::string csv = out_dir + "/work-precision.csv", svg = out_dir + "/work-precision.svg";
-    std::string out =
+    // the load the timings were taken at: other processes share the cores, and the spread
+    // (wall_min_s .. wall_max_s over the repeats) says which differences are noise
+    double load[3] = {-1, -1, -1};
+    if (std::FILE* f = std::fopen("/proc/loadavg", "r")) {
+      if (std::fscanf(f, "%lf %lf %lf", &load[0], &load[1], &load[2]) != 3) load[0] = load[1] = load[2] = -1;
+      std::fclose(f);
+    }
+    std::string out = fmt::format("# maggi-gen work-precision {}; repeats {}; load average {:.2f} {:.2f} {:.2f} "
+                                  "(1, 5, 15 min) on {} cores; reference: {}; check: {}\n",
+                                  sc.path, opt.repeats, load[0], load[1], load[2],
+                                  std::thread::hardware_concurrency(), ref.kind, ref.check_kind);
+    out +=
         "method,rtol,atol,step,max_error,final_error,wall_s,rhs_evals,jacobian_evals,steps,rejected,"
-           "residual,energy_drift,status,max_at_floor,final_at_floor,ref_error_max,ref_error_final\n";
+           "residual,energy_drift,status,max_at_floor,final_at_floor,ref_error_max,ref_error_final,wall_min_s,wall_max_s\n";
     for (const auto& r : rows)
-      out += fmt::format("{},{:g},{:g},{:.17g},{:.6e},{:.6e},{:.6e},{},{},{},{},{:.3e},{:.3e},{},{},{},{:.3e},{:.3e}\n",
+      out += fmt::format("{},{:g},{:g},{:.17g},{:.6e},{:.6e},{:.6e},{},{},{},{},{:.3e},{:.3e},{},{},{},{:.3e},{:.3e},{:.6e},{:.6e}\n",
                          name_of(r.method),
                          r.rtol, r.atol, r.step, r.acc.max_error, r.acc.final_error, r.wall_s, r.stats.rhs_evals,
                          r.stats.jacobian_evals, r.stats.steps, r.stats.rejected, r.acc.residual,
                          r.acc.energy_drift, r.status == "ok" ? "ok" : "failed", int(r.max_at_floor),
-                         int(r.final_at_floor), ref.error_max, ref.error_final);
+                         int(r.final_at_floor), ref.error_max, ref.error_final, r.wall_min_s, r.wall_max_s);
     std::string error;
     if (!maggi::write_atomically(csv, out, error)) {
       std::cerr << csv << ": error: cannot write: " << error << "\n";

@@ -42,6 +42,7 @@ struct WorkPrecisionRow {
   double rtol = 0, atol = 0, step = 0;  // step > 0 for fixed-step rows
   Accuracy acc;
   double wall_s = 0;                    // median over repeats
+  double wall_min_s = 0, wall_max_s = 0;  // their spread
   RunStats stats;
   std::string status = "ok";            // or why the run failed
   bool max_at_floor = false, final_at_floor = false;  // within kFloorFactor of the reference's error

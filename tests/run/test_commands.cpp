@@ -62,14 +62,17 @@ TEST_CASE("work-precision writes its table and plot", "[commands]") {
   fs::remove_all(dir);
   CHECK(run(maggi::run::work_precision_main, {"work-precision", source_path("models/scenes/sled_free.yaml"), "-o",
                                               dir.string(), "--repeats", "1", "--methods", "rk4,dopri5"}) == 0);
-  CHECK(first_line(dir / "work-precision.csv").rfind("method,rtol,atol,step,max_error,final_error,wall_s", 0) == 0);
+  CHECK(first_line(dir / "work-precision.csv").find("; load average ") != std::string::npos);
   CHECK(first_line(dir / "work-precision.svg").rfind("<svg", 0) == 0);
-  CHECK(first_line(dir / "work-precision.csv").find(",max_at_floor,final_at_floor,ref_error_max,ref_error_final") !=
-        std::string::npos);
   // one row per setting: rk4's free steps of 16 .. 1/512 output intervals, dopri5's rtols
   std::ifstream csv(dir / "work-precision.csv");
   std::string line;
   int rows = 0;
+  std::getline(csv, line);  // the comment with the load
+  std::getline(csv, line);
+  CHECK(line.rfind("method,rtol,atol,step,max_error,final_error,wall_s", 0) == 0);
+  CHECK(line.find(",max_at_floor,final_at_floor,ref_error_max,ref_error_final,wall_min_s,wall_max_s") !=
+        std::string::npos);
   while (std::getline(csv, line)) ++rows;
-  CHECK(rows == 1 + 14 + 12);  // header, rk4 at 16 .. 1/512 output intervals, dopri5 at 1e-3 .. 1e-14
+  CHECK(rows == 14 + 12);  // header, rk4 at 16 .. 1/512 output intervals, dopri5 at 1e-3 .. 1e-14
 }
