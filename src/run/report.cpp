@@ -255,9 +255,10 @@ bool write_loglog_plot(const std::string& path, const std::vector<Series>& serie
     s += fmt::format("<text x=\"{}\" y=\"{:.2f}\" font-size=\"10\" fill=\"#555\">reference floor (hollow: not resolved)</text>\n",
                      left + 4, Y(floor) - 3);
   }
+  std::size_t measured = 0;  // colours and legend rows count the measured lines only
   for (std::size_t k = 0; k < series.size(); ++k) {
     const auto& sr = series[k];
-    const char* col = kPalette[k % 8];
+    const char* col = kPalette[(sr.dashed && measured > 0 ? measured - 1 : measured) % 8];
     std::string pts, marks;
     for (std::size_t i = 0; i < sr.x.size(); ++i) {
       if (!(sr.x[i] > 0) || !(sr.y[i] > 0) || !std::isfinite(sr.x[i]) || !std::isfinite(sr.y[i])) continue;
@@ -268,9 +269,14 @@ bool write_loglog_plot(const std::string& path, const std::vector<Series>& serie
       else
         marks += fmt::format("<circle cx=\"{:.2f}\" cy=\"{:.2f}\" r=\"3\" fill=\"{}\"/>\n", X(sr.x[i]), Y(sr.y[i]), col);
     }
+    if (sr.dashed) {  // in the colour of the measured line before it
+      s += fmt::format("<polyline fill=\"none\" stroke=\"{}\" stroke-width=\"1\" stroke-dasharray=\"4,3\" points=\"{}\"/>\n",
+                       col, pts);
+      continue;
+    }
     s += fmt::format("<polyline fill=\"none\" stroke=\"{}\" stroke-width=\"1.8\" points=\"{}\"/>\n", col, pts);
     s += marks;
-    const double ly = top + 14 + 18 * double(k);
+    const double ly = top + 14 + 18 * double(measured++);
     s += fmt::format("<line x1=\"{0}\" x2=\"{1}\" y1=\"{2}\" y2=\"{2}\" stroke=\"{3}\" stroke-width=\"2\"/>\n",
                      left + pw + 12, left + pw + 36, ly, col);
     s += fmt::format("<text x=\"{}\" y=\"{}\">{}</text>\n", left + pw + 42, ly + 4, xml_escape(sr.label));

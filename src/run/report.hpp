@@ -49,6 +49,7 @@ bool write_time_plot(const std::string& path, const Columns& c, const std::strin
 struct Series {
   std::string label;
   std::vector<double> x, y;  // plotted as log10
+  bool dashed = false;        // a bound drawn beside a measured line (no marks, no legend entry)
 };
 // Log-log lines (work-precision): x axis wall time, y axis error.
 // floor > 0: points with y <= floor are drawn hollow, at a dashed line labelled "reference floor"

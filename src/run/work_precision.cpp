@@ -172,6 +172,26 @@ std::vector<WorkPrecisionRow> sweep(const Scene& sc, const Problem& pb, const Re
   return rows;
 }
 
+double rhs_call_seconds(const Problem& pb) {
+  const Kernels<double>& k = pb.model->kernels<double>();
+  std::vector<double> p(pb.p), u(pb.u), x(pb.x0), xdot(pb.x0.size());
+  const auto batch = [&](long calls) {
+    const auto start = std::chrono::steady_clock::now();
+    for (long c = 0; c < calls; ++c) {
+      const double t = pb.t0() + 1e-9 * double(c % 2);  // keep the call from being hoisted
+      pb.update_inputs(t, u.data());
+      k.rhs(t, x.data(), p.data(), u.data(), xdot.data());
+    }
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  long calls = 16;
+  while (batch(calls) < 5e-3 && calls < (1L << 30)) calls *= 2;
+  std::vector<double> per_call;
+  for (int rep = 0; rep < 5; ++rep) per_call.push_back(batch(calls) / double(calls));
+  std::sort(per_call.begin(), per_call.end());
+  return per_call[2];
+}
+
 double time_to_reach(const std::vector<WorkPrecisionRow>& rows, Method m, double level) {
   double best = -1;
   for (const auto& r : rows)
@@ -250,6 +270,9 @@ int work_precision_main(int argc, char** argv) {
              ref.check_kind, ref.error_max, ref.error_final, ref.error_energy, kFloorFactor);
   fmt::print("  steps      free: no method's step is cut at the outputs; rkf78 and fixed steps reach them by\n"
              "             Hermite interpolation of the method's order (src/run/detail/hermite.hpp)\n");
+  const double rhs_s = rhs_call_seconds(pb);
+  fmt::print("  rhs call   {:.3g} us (median of 5 batches at x0): rhs x that is the equations' share of a run\n",
+             rhs_s * 1e6);
   fmt::print("  error = max |x - x_ref| over the grid and all states; wall = median of {} runs\n\n", opt.repeats);
   fmt::print("{:<12} {:<11} {:>10} {:>10} {:>10} {:>9} {:>7} {:>8} {:>9} {:>9}  {}\n", "method", "setting",
              "max_err", "final_err", "wall_ms", "rhs", "jac", "steps", "residual", "energy", "status");
@@ -281,14 +304,15 @@ int work_precision_main(int argc, char** argv) {
                                   std::thread::hardware_concurrency(), ref.kind, ref.check_kind);
     out +=
         "method,rtol,atol,step,max_error,final_error,wall_s,rhs_evals,jacobian_evals,steps,rejected,"
-           "residual,energy_drift,status,max_at_floor,final_at_floor,ref_error_max,ref_error_final,wall_min_s,wall_max_s\n";
+           "residual,energy_drift,status,max_at_floor,final_at_floor,ref_error_max,ref_error_final,wall_min_s,wall_max_s,rhs_cost_s\n";
     for (const auto& r : rows)
-      out += fmt::format("{},{:g},{:g},{:.17g},{:.6e},{:.6e},{:.6e},{},{},{},{},{:.3e},{:.3e},{},{},{},{:.3e},{:.3e},{:.6e},{:.6e}\n",
+      out += fmt::format("{},{:g},{:g},{:.17g},{:.6e},{:.6e},{:.6e},{},{},{},{},{:.3e},{:.3e},{},{},{},{:.3e},{:.3e},{:.6e},{:.6e},{:.6e}\n",
                          name_of(r.method),
                          r.rtol, r.atol, r.step, r.acc.max_error, r.acc.final_error, r.wall_s, r.stats.rhs_evals,
                          r.stats.jacobian_evals, r.stats.steps, r.stats.rejected, r.acc.residual,
                          r.acc.energy_drift, r.status == "ok" ? "ok" : "failed", int(r.max_at_floor),
-                         int(r.final_at_floor), ref.error_max, ref.error_final, r.wall_min_s, r.wall_max_s);
+                         int(r.final_at_floor), ref.error_max, ref.error_final, r.wall_min_s, r.wall_max_s,
+                         double(r.stats.rhs_evals) * rhs_s);
     std::string error;
     if (!maggi::write_atomically(csv, out, error)) {
       std::cerr << csv << ": error: cannot write: " << error << "\n";
@@ -300,6 +324,11 @@ int work_precision_main(int argc, char** argv) {
       for (const auto& r : rows)
         if (r.method == m && r.status == "ok") s.x.push_back(r.wall_s), s.y.push_back(r.acc.max_error);
       series.push_back(s);
+      // the limit: rhs evaluations x the measured cost of one, dashed in the method's colour
+      Series limit{name_of(m) + std::string(" rhs only"), {}, {}, true};
+      for (const auto& r : rows)
+        if (r.method == m && r.status == "ok") limit.x.push_back(double(r.stats.rhs_evals) * rhs_s), limit.y.push_back(r.acc.max_error);
+      series.push_back(limit);
     }
     if (!write_loglog_plot(svg, series, fmt::format("work-precision: {} ({})", pb.model->name, sc.path),
                            "wall time per run (s)", "max error over the grid", kFloorFactor * ref.error_max)) {

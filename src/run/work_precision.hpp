@@ -58,6 +58,11 @@ struct SweepOptions {
 std::vector<WorkPrecisionRow> sweep(const Scene& sc, const Problem& pb, const Reference& ref,
                                     const SweepOptions& opt);
 
+// Wall time of one rhs call with the inputs updated (the integrators' Evaluator::f without its
+// checks), the median of 5 batches of calls at x0 of about 5 ms each: rhs_evals times it is the
+// part of a run's time the equations themselves take (issue 18 item 6).
+double rhs_call_seconds(const Problem& pb);
+
 // Fastest wall time (s) of a method whose max error is <= level; < 0 if none reached it.
 double time_to_reach(const std::vector<WorkPrecisionRow>& rows, Method m, double level);
 

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -74,5 +75,13 @@ TEST_CASE("work-precision writes its table and plot", "[commands]") {
   CHECK(line.find(",max_at_floor,final_at_floor,ref_error_max,ref_error_final,wall_min_s,wall_max_s") !=
         std::string::npos);
   while (std::getline(csv, line)) ++rows;
-  CHECK(rows == 14 + 12);  // header, rk4 at 16 .. 1/512 output intervals, dopri5 at 1e-3 .. 1e-14
+  CHECK(rows == 14 + 12);
+  // the limit line "rhs evaluations x cost of one rhs call", one dashed line per method
+  std::ifstream svg(dir / "work-precision.svg");
+  const std::string text((std::istreambuf_iterator<char>(svg)), std::istreambuf_iterator<char>());
+  std::size_t dashed = 0;
+  for (std::size_t at = text.find("stroke-dasharray=\"4,3\""); at != std::string::npos;
+       at = text.find("stroke-dasharray=\"4,3\"", at + 1))
+    ++dashed;
+  CHECK(dashed == 2);  // header, rk4 at 16 .. 1/512 output intervals, dopri5 at 1e-3 .. 1e-14
 }
