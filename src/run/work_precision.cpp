@@ -21,7 +21,7 @@
 
 namespace maggi::run {
 
-Reference make_reference(const Scene& sc, const Problem& pb, std::string* why) {
+Reference make_reference(const Scene& sc, const Problem& pb, std::string* why, bool with_check) {
   Reference ref;
   ref.n_state = pb.model->n_state;
   const auto start = std::chrono::steady_clock::now();
@@ -42,6 +42,7 @@ Reference make_reference(const Scene& sc, const Problem& pb, std::string* why) {
     ref.kind = fmt::format("long double {} rtol {:g} atol {:g}", name_of(rs.method), rs.rtol, rs.atol);
   }
   ref.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!with_check) return ref;
 
   // the check: another family where one runs in long double (the closed form and rkf78 against
   // Bulirsch-Stoer extrapolation, anything else against rkf78); a stiff reference (rosenbrock4)
@@ -245,7 +246,7 @@ int work_precision_main(int argc, char** argv) {
   Reference ref;
   std::string why;
   try {
-    ref = make_reference(sc, pb, &why);
+    ref = make_reference(sc, pb, &why, true);
   } catch (const IntegrationError& e) {
     std::cerr << sc.path << ": error: the reference run failed: " << e.what() << "\n"
               << "  hint: set work_precision: {reference: {method: rosenbrock4, rtol: 1e-16, atol: 1e-16}} for stiff scenes\n";

@@ -26,8 +26,10 @@ struct Reference {
 inline constexpr double kFloorFactor = 10;
 
 // Throws IntegrationError if the reference run fails; sets *why and returns an empty kind if the
-// scene's analytic solution does not apply.
-Reference make_reference(const Scene& sc, const Problem& pb, std::string* why);
+// scene's analytic solution does not apply. with_check: also run the second reference and fill
+// check_kind and error_* (the work-precision command does; a test comparing against the
+// reference alone need not pay for it).
+Reference make_reference(const Scene& sc, const Problem& pb, std::string* why, bool with_check = false);
 
 struct Accuracy {
   double max_error = 0;    // max over the grid and all states of |x - x_ref|
