@@ -42,6 +42,17 @@ Reference make_reference(const Scene& sc, const Problem& pb, std::string* why, b
     ref.kind = fmt::format("long double {} rtol {:g} atol {:g}", name_of(rs.method), rs.rtol, rs.atol);
   }
   ref.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  // the reactions along the reference, in long double, for the reaction error
+  if (const auto& k = pb.model->kernels<long double>(); k.reactions && pb.model->n_constraints > 0) {
+    const std::size_t m = std::size_t(pb.model->n_constraints), n = std::size_t(ref.n_state);
+    std::vector<long double> p(pb.p.begin(), pb.p.end()), u(pb.u.begin(), pb.u.end());
+    ref.reactions.resize(pb.times.size() * m);
+    for (std::size_t j = 0; j < pb.times.size(); ++j) {
+      const long double t = pb.times[j];
+      pb.update_inputs(t, u.data());
+      k.reactions(t, ref.x.data() + j * n, p.data(), u.data(), ref.reactions.data() + j * m);
+    }
+  }
   if (!with_check) return ref;
 
   // the check: another family where one runs in long double (the closed form and rkf78 against
@@ -83,6 +94,18 @@ Accuracy compare(const Problem& pb, const Trajectory<double>& tr, const Referenc
       if (k + 1 == nt) a.final_error = std::max(a.final_error, e);
     }
   a.residual = max_residual(pb, tr);
+  if (!ref.reactions.empty()) {
+    const auto& k = pb.model->kernels<double>();
+    const std::size_t m = std::size_t(pb.model->n_constraints);
+    std::vector<double> u(pb.u), lambda(m);
+    a.reaction_error = 0;
+    for (std::size_t j = 0; j < nt; ++j) {
+      pb.update_inputs(tr.t[j], u.data());
+      k.reactions(tr.t[j], tr.row(j), pb.p.data(), u.data(), lambda.data());
+      for (std::size_t i = 0; i < m; ++i)
+        a.reaction_error = std::max(a.reaction_error, double(std::abs(lambda[i] - ref.reactions[j * m + i])));
+    }
+  }
   const auto E = energies(pb, tr);
   for (std::size_t k = 0; k < nt; ++k) a.energy_drift = std::max(a.energy_drift, std::abs(E[k] - ref.energy[k]));
   return a;
@@ -305,15 +328,15 @@ int work_precision_main(int argc, char** argv) {
                                   std::thread::hardware_concurrency(), ref.kind, ref.check_kind);
     out +=
         "method,rtol,atol,step,max_error,final_error,wall_s,rhs_evals,jacobian_evals,steps,rejected,"
-           "residual,energy_drift,status,max_at_floor,final_at_floor,ref_error_max,ref_error_final,wall_min_s,wall_max_s,rhs_cost_s\n";
+           "residual,energy_drift,status,max_at_floor,final_at_floor,ref_error_max,ref_error_final,wall_min_s,wall_max_s,rhs_cost_s,reaction_error\n";
     for (const auto& r : rows)
-      out += fmt::format("{},{:g},{:g},{:.17g},{:.6e},{:.6e},{:.6e},{},{},{},{},{:.3e},{:.3e},{},{},{},{:.3e},{:.3e},{:.6e},{:.6e},{:.6e}\n",
+      out += fmt::format("{},{:g},{:g},{:.17g},{:.6e},{:.6e},{:.6e},{},{},{},{},{:.3e},{:.3e},{},{},{},{:.3e},{:.3e},{:.6e},{:.6e},{:.6e},{:.3e}\n",
                          name_of(r.method),
                          r.rtol, r.atol, r.step, r.acc.max_error, r.acc.final_error, r.wall_s, r.stats.rhs_evals,
                          r.stats.jacobian_evals, r.stats.steps, r.stats.rejected, r.acc.residual,
                          r.acc.energy_drift, r.status == "ok" ? "ok" : "failed", int(r.max_at_floor),
                          int(r.final_at_floor), ref.error_max, ref.error_final, r.wall_min_s, r.wall_max_s,
-                         double(r.stats.rhs_evals) * rhs_s);
+                         double(r.stats.rhs_evals) * rhs_s, r.acc.reaction_error);
     std::string error;
     if (!maggi::write_atomically(csv, out, error)) {
       std::cerr << csv << ": error: cannot write: " << error << "\n";

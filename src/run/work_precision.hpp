@@ -3,6 +3,7 @@
 // 1e-17 by default (rkf78, or the scene's work_precision.reference) -- whose own error is
 // estimated by a second reference from another method family.
 #pragma once
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,7 @@ struct Reference {
   int n_state = 0;
   std::vector<long double> x;  // (times x n_state), row-major, on the problem's grid
   std::vector<double> energy;  // T along the reference
+  std::vector<long double> reactions;  // (times x n_constraints); empty without a reactions kernel
   double wall_s = 0;
   RunStats stats;
   // A second reference of another method family (rosenbrock4: the same at 100x the tolerance,
@@ -36,6 +38,7 @@ struct Accuracy {
   double final_error = 0;  // max over the states at t_end
   double residual = 0;     // max |constraint residual| along the run
   double energy_drift = 0; // max |T - T_ref| (for a conservative scene: the drift of T)
+  double reaction_error = std::numeric_limits<double>::quiet_NaN();  // max |lambda - lambda_ref|; NaN: no kernel
 };
 Accuracy compare(const Problem& pb, const Trajectory<double>& tr, const Reference& ref);
 

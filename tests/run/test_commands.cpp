@@ -72,7 +72,7 @@ TEST_CASE("work-precision writes its table and plot", "[commands]") {
   std::getline(csv, line);  // the comment with the load
   std::getline(csv, line);
   CHECK(line.rfind("method,rtol,atol,step,max_error,final_error,wall_s", 0) == 0);
-  CHECK(line.find(",max_at_floor,final_at_floor,ref_error_max,ref_error_final,wall_min_s,wall_max_s") !=
+  CHECK(line.find(",max_at_floor,final_at_floor,ref_error_max,ref_error_final,wall_min_s,wall_max_s,rhs_cost_s,reaction_error") !=
         std::string::npos);
   while (std::getline(csv, line)) ++rows;
   CHECK(rows == 14 + 12);

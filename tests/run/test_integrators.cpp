@@ -285,3 +285,19 @@ TEST_CASE("free steps: cost and error do not depend on the output interval", "[i
   CHECK(fine.rhs_evals > 5 * coarse.rhs_evals);
   CHECK(d > 1e-12);
 }
+
+TEST_CASE("work-precision: the reaction error follows the tolerance", "[integrators]") {
+  // max |lambda - lambda_ref| over the grid (the emitted reactions at the run's states against
+  // the same kernel in long double on the closed form): dopri5 100x tighter gives a reaction error
+  // at least 25x smaller (as the state error above), and at rtol 1e-8 it is below 1e-6 (measured:
+  // 2.8e-7 at 1e-6, 2.0e-9 at 1e-8, 139x)
+  const FreeSledCase fs = free_sled_case(0.1);
+  REQUIRE(!fs.ref.reactions.empty());
+  Trajectory<double> a, b;
+  integrate(fs.pb, adaptive(Method::dopri5, 1e-6, 1e-9), a);
+  integrate(fs.pb, adaptive(Method::dopri5, 1e-8, 1e-11), b);
+  const double ea = compare(fs.pb, a, fs.ref).reaction_error, eb = compare(fs.pb, b, fs.ref).reaction_error;
+  INFO("reaction error " << ea << " at rtol 1e-6, " << eb << " at 1e-8");
+  CHECK(ea / eb > 25);
+  CHECK(eb < 1e-6);
+}
