@@ -20,11 +20,17 @@
 namespace maggi::run::detail {
 
 // m * m * n storage, allocated once; add() and the output calls allocate nothing.
-template <class S> class HermiteWindow {
+template <class S>
+class HermiteWindow {
  public:
   HermiteWindow(int nodes, int n_state)
-      : m_(std::max(1, nodes)), n_(std::size_t(n_state)), t_(std::size_t(m_)),
-        x_(std::size_t(m_) * n_), f_(x_.size()), z_(2 * std::size_t(m_)), c_(2 * std::size_t(m_)) {}
+      : m_(std::max(1, nodes)),
+        n_(std::size_t(n_state)),
+        t_(std::size_t(m_)),
+        x_(std::size_t(m_) * n_),
+        f_(x_.size()),
+        z_(2 * std::size_t(m_)),
+        c_(2 * std::size_t(m_)) {}
 
   int nodes() const { return m_; }
   int size() const { return count_; }
@@ -79,7 +85,9 @@ template <class S> class HermiteWindow {
 };
 
 // Nodes for a method of global order p (0: variable order, treated as 8): ceil(p / 2) + 2.
-inline int hermite_nodes(int order) { return ((order > 0 ? order : 8) + 1) / 2 + 2; }
+inline int hermite_nodes(int order) {
+  return ((order > 0 ? order : 8) + 1) / 2 + 2;
+}
 
 // prod_j (t - t_j)^2 / (2m)! for m equal steps h and t in the middle of the central interval:
 // multiplied by max |x^(2m)| it bounds the interpolation error.
