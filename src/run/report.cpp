@@ -405,7 +405,7 @@ bool write_panels_plot(const std::string& path, const std::vector<Panel>& panels
 }
 
 std::string loglog_plot_svg(const std::vector<Series>& series, const std::string& title, const std::string& xlabel,
-                            const std::string& ylabel) {
+                            const std::string& ylabel, double floor) {
   const double W = 720, H = 480, left = 70, right = 150, top = 40, bottom = 50;
   const double pw = W - left - right, ph = H - top - bottom;
   double xlo = 1e300, xhi = -1e300, ylo = 1e300, yhi = -1e300;
@@ -440,18 +440,34 @@ std::string loglog_plot_svg(const std::vector<Series>& series, const std::string
                    xml_escape(xlabel));
   s += fmt::format("<text transform=\"translate(16,{}) rotate(-90)\" text-anchor=\"middle\">{}</text>\n",
                    top + ph / 2, xml_escape(ylabel));
+  if (floor > 0 && std::log10(floor) >= ylo && std::log10(floor) <= yhi) {
+    s += fmt::format("<line x1=\"{0}\" x2=\"{1}\" y1=\"{2:.2f}\" y2=\"{2:.2f}\" stroke=\"#888\" stroke-dasharray=\"6,4\"/>\n",
+                     left, left + pw, Y(floor));
+    s += fmt::format("<text x=\"{}\" y=\"{:.2f}\" font-size=\"10\" fill=\"#555\">reference floor (hollow: not resolved)</text>\n",
+                     left + 4, Y(floor) - 3);
+  }
+  std::size_t measured = 0;  // colours and legend rows count the measured lines only
   for (std::size_t k = 0; k < series.size(); ++k) {
     const auto& sr = series[k];
-    const char* col = kPalette[k % 8];
+    const char* col = kPalette[(sr.dashed && measured > 0 ? measured - 1 : measured) % 8];
     std::string pts, marks;
     for (std::size_t i = 0; i < sr.x.size(); ++i) {
       if (!(sr.x[i] > 0) || !(sr.y[i] > 0) || !std::isfinite(sr.x[i]) || !std::isfinite(sr.y[i])) continue;
       pts += fmt::format("{:.2f},{:.2f} ", X(sr.x[i]), Y(sr.y[i]));
-      marks += fmt::format("<circle cx=\"{:.2f}\" cy=\"{:.2f}\" r=\"3\" fill=\"{}\"/>\n", X(sr.x[i]), Y(sr.y[i]), col);
+      if (floor > 0 && sr.y[i] <= floor)  // at the reference floor: hollow, not accuracy
+        marks += fmt::format("<circle cx=\"{:.2f}\" cy=\"{:.2f}\" r=\"3\" fill=\"white\" stroke=\"{}\"/>\n",
+                             X(sr.x[i]), Y(sr.y[i]), col);
+      else
+        marks += fmt::format("<circle cx=\"{:.2f}\" cy=\"{:.2f}\" r=\"3\" fill=\"{}\"/>\n", X(sr.x[i]), Y(sr.y[i]), col);
+    }
+    if (sr.dashed) {  // in the colour of the measured line before it
+      s += fmt::format("<polyline fill=\"none\" stroke=\"{}\" stroke-width=\"1\" stroke-dasharray=\"4,3\" points=\"{}\"/>\n",
+                       col, pts);
+      continue;
     }
     s += fmt::format("<polyline fill=\"none\" stroke=\"{}\" stroke-width=\"1.8\" points=\"{}\"/>\n", col, pts);
     s += marks;
-    const double ly = top + 14 + 18 * double(k);
+    const double ly = top + 14 + 18 * double(measured++);
     s += fmt::format("<line x1=\"{0}\" x2=\"{1}\" y1=\"{2}\" y2=\"{2}\" stroke=\"{3}\" stroke-width=\"2\"/>\n",
                      left + pw + 12, left + pw + 36, ly, col);
     s += fmt::format("<text x=\"{}\" y=\"{}\">{}</text>\n", left + pw + 42, ly + 4, xml_escape(sr.label));
@@ -467,8 +483,8 @@ bool write_time_plot(const std::string& path, const Columns& c, const std::strin
   return write_text(path, time_plot_svg(c, title));
 }
 bool write_loglog_plot(const std::string& path, const std::vector<Series>& series, const std::string& title,
-                       const std::string& xlabel, const std::string& ylabel) {
-  return write_text(path, loglog_plot_svg(series, title, xlabel, ylabel));
+                       const std::string& xlabel, const std::string& ylabel, double floor) {
+  return write_text(path, loglog_plot_svg(series, title, xlabel, ylabel, floor));
 }
 
 ProgressBar::ProgressBar(double t0, double t1, std::string label)

@@ -56,13 +56,16 @@ bool write_time_plot(const std::string& path, const Columns& c, const std::strin
 struct Series {
   std::string label;
   std::vector<double> x, y;  // plotted as log10
+  bool dashed = false;        // a bound drawn beside a measured line (no marks, no legend entry)
 };
 // Log-log lines (work-precision): x axis wall time, y axis error.
+// floor > 0: points with y <= floor are drawn hollow, at a dashed line labelled "reference floor"
+// (their error is not resolved by the reference).
 std::string loglog_plot_svg(const std::vector<Series>& series, const std::string& title, const std::string& xlabel,
-                            const std::string& ylabel);
+                            const std::string& ylabel, double floor = 0);
 bool write_loglog_plot(const std::string& path, const std::vector<Series>& series,
                        const std::string& title, const std::string& xlabel,
-                       const std::string& ylabel);
+                       const std::string& ylabel, double floor = 0);
 
 // Linear axes, one panel per entry, each with its lines (Series x, y as they are) and a legend-free
 // colour per line; vertical dashed lines at `markers` (e.g. critical values of a sweep).

@@ -6,7 +6,9 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <cstdio>
 #include <limits>
+#include <thread>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -20,7 +22,7 @@
 
 namespace maggi::run {
 
-Reference make_reference(const Scene& sc, const Problem& pb, std::string* why) {
+Reference make_reference(const Scene& sc, const Problem& pb, std::string* why, bool with_check) {
   Reference ref;
   ref.n_state = pb.model->n_state;
   const auto start = std::chrono::steady_clock::now();
@@ -41,6 +43,45 @@ Reference make_reference(const Scene& sc, const Problem& pb, std::string* why) {
     ref.kind = fmt::format("long double {} rtol {:g} atol {:g}", name_of(rs.method), rs.rtol, rs.atol);
   }
   ref.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  // the reactions along the reference, in long double, for the reaction error
+  if (const auto& k = pb.model->kernels<long double>(); k.reactions && pb.model->n_constraints > 0) {
+    const std::size_t m = std::size_t(pb.model->n_constraints), n = std::size_t(ref.n_state);
+    std::vector<long double> p(pb.p.begin(), pb.p.end()), u(pb.u.begin(), pb.u.end());
+    ref.reactions.resize(pb.times.size() * m);
+    for (std::size_t j = 0; j < pb.times.size(); ++j) {
+      const long double t = pb.times[j];
+      pb.update_inputs(t, u.data());
+      k.reactions(t, ref.x.data() + j * n, p.data(), u.data(), ref.reactions.data() + j * m);
+    }
+  }
+  if (!with_check) return ref;
+
+  // the check: another family where one runs in long double (the closed form and rkf78 against
+  // Bulirsch-Stoer extrapolation, anything else against rkf78); a stiff reference (rosenbrock4)
+  // against itself at 100x the tolerance, which over- rather than under-states its error
+  RunSettings check = RunSettings::from(sc.work_precision.reference);
+  check.dense = false;
+  const Method primary = sc.analytic.empty() ? check.method : Method::rkf78;
+  if (primary == Method::rkf78)
+    check.method = Method::bulirsch_stoer;
+  else if (primary == Method::rosenbrock4)
+    check.rtol *= 100, check.atol *= 100;
+  else
+    check.method = Method::rkf78;
+  if (check.method == Method::bulirsch_stoer) check.dense = true;  // its interpolation error is controlled
+  Trajectory<long double> ct;
+  integrate(pb, check, ct);
+  const auto ce = energies(pb, ct);
+  const std::size_t n = std::size_t(ref.n_state), nt = pb.times.size();
+  for (std::size_t k = 0; k < nt; ++k) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const double e = double(std::abs(ct.x[k * n + i] - ref.x[k * n + i]));
+      ref.error_max = std::max(ref.error_max, e);
+      if (k + 1 == nt) ref.error_final = std::max(ref.error_final, e);
+    }
+    if (std::isfinite(ce[k])) ref.error_energy = std::max(ref.error_energy, std::abs(ce[k] - ref.energy[k]));
+  }
+  ref.check_kind = fmt::format("long double {} rtol {:g} atol {:g}", name_of(check.method), check.rtol, check.atol);
   return ref;
 }
 
@@ -54,6 +95,18 @@ Accuracy compare(const Problem& pb, const Trajectory<double>& tr, const Referenc
       if (k + 1 == nt) a.final_error = std::max(a.final_error, e);
     }
   a.residual = max_residual(pb, tr);
+  if (!ref.reactions.empty()) {
+    const auto& k = pb.model->kernels<double>();
+    const std::size_t m = std::size_t(pb.model->n_constraints);
+    std::vector<double> u(pb.u), lambda(m);
+    a.reaction_error = 0;
+    for (std::size_t j = 0; j < nt; ++j) {
+      pb.update_inputs(tr.t[j], u.data());
+      k.reactions(tr.t[j], tr.row(j), pb.p.data(), u.data(), lambda.data());
+      for (std::size_t i = 0; i < m; ++i)
+        a.reaction_error = std::max(a.reaction_error, double(std::abs(lambda[i] - ref.reactions[j * m + i])));
+    }
+  }
   const auto E = energies(pb, tr);
   for (std::size_t k = 0; k < nt; ++k) a.energy_drift = std::max(a.energy_drift, std::abs(E[k] - ref.energy[k]));
   return a;
@@ -61,14 +114,21 @@ Accuracy compare(const Problem& pb, const Trajectory<double>& tr, const Referenc
 
 namespace {
 
-std::vector<RunSettings> settings_for(const Scene& sc, Method m) {
+std::vector<RunSettings> settings_for(const Scene& sc, const Problem& pb, Method m) {
   std::vector<RunSettings> out;
   const auto& wp = sc.work_precision;
   if (m == Method::rk4) {
-    for (int k : wp.steps_per_output) {
+    // free steps (not cut at the outputs): by default from 16 output intervals per step, the
+    // coarse end, down to 512 steps per output interval
+    std::vector<double> steps;
+    for (int k : wp.steps_per_output) steps.push_back(sc.output_interval / k);
+    if (steps.empty())
+      for (int e = 4; e >= -9; --e) steps.push_back(sc.output_interval * std::ldexp(1.0, e));
+    for (double h : steps) {
+      if (h > pb.t_end() - pb.t0()) continue;
       RunSettings rs;
       rs.method = m;
-      rs.step = sc.output_interval / k;
+      rs.step = h;
       out.push_back(rs);
     }
   } else {
@@ -91,7 +151,7 @@ void print_row(const WorkPrecisionRow& r) {
   fmt::print("{:<12} {:<11} {:>10.3e} {:>10.3e} {:>10.3f} {:>9} {:>7} {:>8} {:>9.2e} {:>9.2e}  {}\n",
              name_of(r.method), setting_text(r), r.acc.max_error, r.acc.final_error, r.wall_s * 1e3,
              r.stats.rhs_evals, r.stats.jacobian_evals, r.stats.steps, r.acc.residual,
-             r.acc.energy_drift, r.status);
+             r.acc.energy_drift, r.status == "ok" && r.max_at_floor ? "ok, at the reference floor" : r.status);
 }
 
 }  // namespace
@@ -101,8 +161,9 @@ std::vector<WorkPrecisionRow> sweep(const Scene& sc, const Problem& pb, const Re
   std::vector<WorkPrecisionRow> rows;
   Trajectory<double> tr;
   for (Method m : opt.methods) {
-    for (RunSettings rs : settings_for(sc, m)) {
+    for (RunSettings rs : settings_for(sc, pb, m)) {
       rs.max_steps = sc.integrator.max_steps;
+      rs.free_steps = true;  // the output grid does not limit any method's step (issue 18 item 1)
       // the scene's drift control applies to every row (the reference, a tight long-double run,
       // is left unstabilized: on the exact solution the corrections vanish)
       rs.stabilization = sc.stabilization.method, rs.baumgarte_alpha = sc.stabilization.alpha;
@@ -119,7 +180,10 @@ std::vector<WorkPrecisionRow> sweep(const Scene& sc, const Problem& pb, const Re
         }
         std::sort(walls.begin(), walls.end());
         row.wall_s = walls[walls.size() / 2];
+        row.wall_min_s = walls.front(), row.wall_max_s = walls.back();
         row.acc = compare(pb, tr, ref);
+        row.max_at_floor = row.acc.max_error <= kFloorFactor * ref.error_max;
+        row.final_at_floor = row.acc.final_error <= kFloorFactor * ref.error_final;
         too_slow = row.wall_s > opt.max_seconds_per_run;
       } catch (const IntegrationError& e) {
         row.acc.max_error = row.acc.final_error = std::numeric_limits<double>::infinity();
@@ -133,10 +197,30 @@ std::vector<WorkPrecisionRow> sweep(const Scene& sc, const Problem& pb, const Re
   return rows;
 }
 
+double rhs_call_seconds(const Problem& pb) {
+  const Kernels<double>& k = pb.model->kernels<double>();
+  std::vector<double> p(pb.p), u(pb.u), x(pb.x0), xdot(pb.x0.size());
+  const auto batch = [&](long calls) {
+    const auto start = std::chrono::steady_clock::now();
+    for (long c = 0; c < calls; ++c) {
+      const double t = pb.t0() + 1e-9 * double(c % 2);  // keep the call from being hoisted
+      pb.update_inputs(t, u.data());
+      k.rhs(t, x.data(), p.data(), u.data(), xdot.data());
+    }
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  long calls = 16;
+  while (batch(calls) < 5e-3 && calls < (1L << 30)) calls *= 2;
+  std::vector<double> per_call;
+  for (int rep = 0; rep < 5; ++rep) per_call.push_back(batch(calls) / double(calls));
+  std::sort(per_call.begin(), per_call.end());
+  return per_call[2];
+}
+
 double time_to_reach(const std::vector<WorkPrecisionRow>& rows, Method m, double level) {
   double best = -1;
   for (const auto& r : rows)
-    if (r.method == m && r.status == "ok" && r.acc.max_error <= level && (best < 0 || r.wall_s < best))
+    if (r.method == m && r.status == "ok" && !r.max_at_floor && r.acc.max_error <= level && (best < 0 || r.wall_s < best))
       best = r.wall_s;
   return best;
 }
@@ -191,7 +275,7 @@ int work_precision_main(int argc, char** argv) {
   Reference ref;
   std::string why;
   try {
-    ref = make_reference(sc, pb, &why);
+    ref = make_reference(sc, pb, &why, true);
   } catch (const IntegrationError& e) {
     std::cerr << sc.path << ": error: the reference run failed: " << e.what() << "\n"
               << "  hint: set work_precision: {reference: {method: rosenbrock4, rtol: 1e-16, atol: 1e-16}} for stiff scenes\n";
@@ -212,6 +296,14 @@ int work_precision_main(int argc, char** argv) {
   fmt::print("  jacobian   {} (rosenbrock4, cvode_adams, cvode_bdf)\n", pb.model->jacobian_kind);
   fmt::print("  reference  {} ({:.3f} s{})\n", ref.kind, ref.wall_s,
              ref.stats.steps ? fmt::format(", {} steps", ref.stats.steps) : "");
+  fmt::print("  check      {}: differs from the reference by {:.2e} (max over the grid), {:.2e} (t_end),\n"
+             "             {:.2e} (energy); errors below {:g}x that are at the reference floor\n",
+             ref.check_kind, ref.error_max, ref.error_final, ref.error_energy, kFloorFactor);
+  fmt::print("  steps      free: no method's step is cut at the outputs; rkf78 and fixed steps reach them by\n"
+             "             Hermite interpolation of the method's order (src/run/detail/hermite.hpp)\n");
+  const double rhs_s = rhs_call_seconds(pb);
+  fmt::print("  rhs call   {:.3g} us (median of 5 batches at x0): rhs x that is the equations' share of a run\n",
+             rhs_s * 1e6);
   fmt::print("  error = max |x - x_ref| over the grid and all states; wall = median of {} runs\n\n", opt.repeats);
   fmt::print("{:<12} {:<11} {:>10} {:>10} {:>10} {:>9} {:>7} {:>8} {:>9} {:>9}  {}\n", "method", "setting",
              "max_err", "final_err", "wall_ms", "rhs", "jac", "steps", "residual", "energy", "status");
@@ -230,27 +322,46 @@ int work_precision_main(int argc, char** argv) {
   if (!out_dir.empty()) {
     std::filesystem::create_directories(out_dir);
     const std::string csv = out_dir + "/work-precision.csv", svg = out_dir + "/work-precision.svg";
-    std::string out =
+    // the load the timings were taken at: other processes share the cores, and the spread
+    // (wall_min_s .. wall_max_s over the repeats) says which differences are noise
+    double load[3] = {-1, -1, -1};
+    if (std::FILE* f = std::fopen("/proc/loadavg", "r")) {
+      if (std::fscanf(f, "%lf %lf %lf", &load[0], &load[1], &load[2]) != 3) load[0] = load[1] = load[2] = -1;
+      std::fclose(f);
+    }
+    std::string out = fmt::format("# maggi-gen work-precision {}; repeats {}; load average {:.2f} {:.2f} {:.2f} "
+                                  "(1, 5, 15 min) on {} cores; reference: {}; check: {}\n",
+                                  sc.path, opt.repeats, load[0], load[1], load[2],
+                                  std::thread::hardware_concurrency(), ref.kind, ref.check_kind);
+    out +=
         "method,rtol,atol,step,max_error,final_error,wall_s,rhs_evals,jacobian_evals,steps,rejected,"
-           "residual,energy_drift,status\n";
+           "residual,energy_drift,status,max_at_floor,final_at_floor,ref_error_max,ref_error_final,wall_min_s,wall_max_s,rhs_cost_s,reaction_error\n";
     for (const auto& r : rows)
-      out += fmt::format("{},{:g},{:g},{:.17g},{:.6e},{:.6e},{:.6e},{},{},{},{},{:.3e},{:.3e},{}\n", name_of(r.method),
+      out += fmt::format("{},{:g},{:g},{:.17g},{:.6e},{:.6e},{:.6e},{},{},{},{},{:.3e},{:.3e},{},{},{},{:.3e},{:.3e},{:.6e},{:.6e},{:.6e},{:.3e}\n",
+                         name_of(r.method),
                          r.rtol, r.atol, r.step, r.acc.max_error, r.acc.final_error, r.wall_s, r.stats.rhs_evals,
                          r.stats.jacobian_evals, r.stats.steps, r.stats.rejected, r.acc.residual,
-                         r.acc.energy_drift, r.status == "ok" ? "ok" : "failed");
+                         r.acc.energy_drift, r.status == "ok" ? "ok" : "failed", int(r.max_at_floor),
+                         int(r.final_at_floor), ref.error_max, ref.error_final, r.wall_min_s, r.wall_max_s,
+                         double(r.stats.rhs_evals) * rhs_s, r.acc.reaction_error);
     std::vector<Series> series;
     for (Method m : opt.methods) {
       Series s{name_of(m), {}, {}};
       for (const auto& r : rows)
         if (r.method == m && r.status == "ok") s.x.push_back(r.wall_s), s.y.push_back(r.acc.max_error);
       series.push_back(s);
+      // the limit: rhs evaluations x the measured cost of one, dashed in the method's colour
+      Series limit{name_of(m) + std::string(" rhs only"), {}, {}, true};
+      for (const auto& r : rows)
+        if (r.method == m && r.status == "ok") limit.x.push_back(double(r.stats.rhs_evals) * rhs_s), limit.y.push_back(r.acc.max_error);
+      series.push_back(limit);
     }
     // both files or neither
     std::string error;
     if (!maggi::write_all_atomically(
             {{csv, out},
              {svg, loglog_plot_svg(series, fmt::format("work-precision: {} ({})", pb.model->name, sc.path),
-                                   "wall time per run (s)", "max error over the grid")}},
+                                   "wall time per run (s)", "max error over the grid", kFloorFactor * ref.error_max)}},
             error)) {
       std::cerr << "error: " << error << "\n  hint: check that " << out_dir
                 << " is a writable folder; nothing was written\n";

@@ -1,7 +1,9 @@
 // Work-precision: each method over a sweep of tolerances (or step sizes) against a reference
 // trajectory -- the scene's closed form where it has one, else a long-double run at tolerance
-// 1e-17 by default (rkf78, or the scene's work_precision.reference).
+// 1e-17 by default (rkf78, or the scene's work_precision.reference) -- whose own error is
+// estimated by a second reference from another method family.
 #pragma once
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -14,19 +16,29 @@ struct Reference {
   int n_state = 0;
   std::vector<long double> x;  // (times x n_state), row-major, on the problem's grid
   std::vector<double> energy;  // T along the reference
+  std::vector<long double> reactions;  // (times x n_constraints); empty without a reactions kernel
   double wall_s = 0;
   RunStats stats;
+  // A second reference of another method family (rosenbrock4: the same at 100x the tolerance,
+  // the only long-double implicit method) and the two's difference, the estimate of the
+  // reference's own error: errors within kFloorFactor of it are not resolved.
+  std::string check_kind;
+  double error_max = 0, error_final = 0, error_energy = 0;
 };
+inline constexpr double kFloorFactor = 10;
 
 // Throws IntegrationError if the reference run fails; sets *why and returns an empty kind if the
-// scene's analytic solution does not apply.
-Reference make_reference(const Scene& sc, const Problem& pb, std::string* why);
+// scene's analytic solution does not apply. with_check: also run the second reference and fill
+// check_kind and error_* (the work-precision command does; a test comparing against the
+// reference alone need not pay for it).
+Reference make_reference(const Scene& sc, const Problem& pb, std::string* why, bool with_check = false);
 
 struct Accuracy {
   double max_error = 0;    // max over the grid and all states of |x - x_ref|
   double final_error = 0;  // max over the states at t_end
   double residual = 0;     // max |constraint residual| along the run
   double energy_drift = 0; // max |T - T_ref| (for a conservative scene: the drift of T)
+  double reaction_error = std::numeric_limits<double>::quiet_NaN();  // max |lambda - lambda_ref|; NaN: no kernel
 };
 Accuracy compare(const Problem& pb, const Trajectory<double>& tr, const Reference& ref);
 
@@ -35,8 +47,10 @@ struct WorkPrecisionRow {
   double rtol = 0, atol = 0, step = 0;  // step > 0 for fixed-step rows
   Accuracy acc;
   double wall_s = 0;                    // median over repeats
+  double wall_min_s = 0, wall_max_s = 0;  // their spread
   RunStats stats;
   std::string status = "ok";            // or why the run failed
+  bool max_at_floor = false, final_at_floor = false;  // within kFloorFactor of the reference's error
 };
 
 struct SweepOptions {
@@ -48,6 +62,11 @@ struct SweepOptions {
 
 std::vector<WorkPrecisionRow> sweep(const Scene& sc, const Problem& pb, const Reference& ref,
                                     const SweepOptions& opt);
+
+// Wall time of one rhs call with the inputs updated (the integrators' Evaluator::f without its
+// checks), the median of 5 batches of calls at x0 of about 5 ms each: rhs_evals times it is the
+// part of a run's time the equations themselves take (issue 18 item 6).
+double rhs_call_seconds(const Problem& pb);
 
 // Fastest wall time (s) of a method whose max error is <= level; < 0 if none reached it.
 double time_to_reach(const std::vector<WorkPrecisionRow>& rows, Method m, double level);

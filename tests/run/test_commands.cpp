@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -69,6 +70,25 @@ TEST_CASE("work-precision writes its table and plot", "[commands]") {
   fs::remove_all(dir);
   CHECK(run(maggi::run::work_precision_main, {"work-precision", source_path("models/scenes/sled_free.yaml"), "-o",
                                               dir.string(), "--repeats", "1", "--methods", "rk4,dopri5"}) == 0);
-  CHECK(first_line(dir / "work-precision.csv").rfind("method,rtol,atol,step,max_error,final_error,wall_s", 0) == 0);
+  CHECK(first_line(dir / "work-precision.csv").find("; load average ") != std::string::npos);
   CHECK(first_line(dir / "work-precision.svg").rfind("<svg", 0) == 0);
+  // one row per setting: rk4's free steps of 16 .. 1/512 output intervals, dopri5's rtols
+  std::ifstream csv(dir / "work-precision.csv");
+  std::string line;
+  int rows = 0;
+  std::getline(csv, line);  // the comment with the load
+  std::getline(csv, line);
+  CHECK(line.rfind("method,rtol,atol,step,max_error,final_error,wall_s", 0) == 0);
+  CHECK(line.find(",max_at_floor,final_at_floor,ref_error_max,ref_error_final,wall_min_s,wall_max_s,rhs_cost_s,reaction_error") !=
+        std::string::npos);
+  while (std::getline(csv, line)) ++rows;
+  CHECK(rows == 14 + 12);
+  // the limit line "rhs evaluations x cost of one rhs call", one dashed line per method
+  std::ifstream svg(dir / "work-precision.svg");
+  const std::string text((std::istreambuf_iterator<char>(svg)), std::istreambuf_iterator<char>());
+  std::size_t dashed = 0;
+  for (std::size_t at = text.find("stroke-dasharray=\"4,3\""); at != std::string::npos;
+       at = text.find("stroke-dasharray=\"4,3\"", at + 1))
+    ++dashed;
+  CHECK(dashed == 2);  // header, rk4 at 16 .. 1/512 output intervals, dopri5 at 1e-3 .. 1e-14
 }
