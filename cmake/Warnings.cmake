@@ -5,6 +5,12 @@ set(MAGGI_WARNINGS -Wall -Wextra -Wpedantic)
 option(MAGGI_WERROR "Treat warnings in the project's own code as errors" OFF)
 if(MAGGI_WERROR)
   list(APPEND MAGGI_WARNINGS -Werror)
+  # GCC 12 reports -Wrestrict inside libstdc++'s own string concatenation at -O3 (GCC bug 105329, a
+  # false positive in char_traits.h, not in our code): it stays a warning, not an error.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_GREATER_EQUAL 12
+     AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    list(APPEND MAGGI_WARNINGS -Wno-error=restrict)
+  endif()
 endif()
 set(MAGGI_STRICT_FLAGS -Wall -Wextra -Wpedantic -Werror)
 function(maggi_warnings target)

@@ -1,4 +1,4 @@
-# must fail: a power of a long sum expands multinomially: about 3.8e8 terms here, the budget is 1e5
+# must fail: a power of a long sum expands multinomially: about 3.8e8 terms here, the budget is 1e6
 name: sled
 coordinates: [x, y, phi]
 parameters: {m: 1.0, I: 0.4, s: 0.25}

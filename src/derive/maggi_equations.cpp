@@ -275,11 +275,11 @@ std::optional<MaggiSystem> derive(const ModelSpec& spec, Diagnostics& d, const D
     std::string cols;
     for (int c : plan.cols[b]) cols += (cols.empty() ? "" : ", ") + spec.coordinates[c].name + "'";
     for (const auto& piv : plan.config_pivots[b])
-      S.singular.push_back({fmt::format("elimination pivot of the coupled block of a for {}", cols), piv});
+      S.singular.push_back({fmt::format("elimination pivot of the coupled block of a for {}", cols), piv, 0});
     if (detail::free_of(plan.det[b], config_syms)) continue;  // a parameter, e.g. the hitch length L_k
     const std::string what = S.hadamard ? fmt::format("pivot of the dependent velocities {}", cols)
                                         : fmt::format("pivot determinant of a for {}", cols);
-    S.singular.push_back({what, plan.det[b]});
+    S.singular.push_back({what, plan.det[b], 0});
   }
 
   const int n = S.n, m = S.m, k = S.k;

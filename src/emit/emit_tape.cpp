@@ -191,7 +191,7 @@ tape::Tape emit_tape(const ModelSpec& spec, const MaggiSystem& sys, const Kernel
     tp.parameter_defaults.push_back(p.default_value);
   }
   for (const auto& u : spec.inputs) tp.input_names.push_back(u.name);
-  for (int j = 0; j < sys.m; ++j) tp.reaction_names.push_back(fmt::format("lambda_{}", j + 1));
+  for (int j = 0; j < sys.m; ++j) tp.reaction_names.push_back(reaction_name(sys, j));
   tp.holonomic_rows = sys.holonomic_rows;
   const CppPrinter cpp([](const symbol& s) { return s.get_name(); });
   for (const auto& p : sys.singular)

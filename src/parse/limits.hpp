@@ -11,7 +11,7 @@ inline constexpr int kMaxNesting = 64;
 inline constexpr long kMaxExponent = 64;
 // Estimated number of terms of one expression once expanded (products of sums, powers of sums
 // by the multinomial count): a budget on symbolic growth, not a timeout.
-inline constexpr double kMaxExpandedTerms = 1e5;  // models/ntrailer/ntrailer_N32.yaml's T: ~4.5e4
+inline constexpr double kMaxExpandedTerms = 1e6;  // ntrailer_N32's T: ~4.5e4, ntrailer_N64's: ~1e5
 // Digits of one numeric literal, and the decimal range of every constant (|c| in [1e-300, 1e300]).
 inline constexpr int kMaxLiteralDigits = 40;
 inline constexpr int kMaxDecimalExponent = 300;

@@ -499,7 +499,8 @@ bool speeds_from_velocities(const Scene& sc, const CompiledModel& m, const Probl
   if (!k.kinematics || (m.n_constraints > 0 && !k.constraint_residuals)) {
     diags.error(sc.velocities_at,
                 "velocities: needs the model's kinematics and constraint_residuals functions, which this header lacks",
-                "give the speeds under initial:, or generate the header for this scene (maggi-gen MODEL --scene SCENE)");
+                "rates and the model's own speeds are solved through the constraint rows: add residuals to the scene's "
+                "outputs: (outputs: [state, residuals]), or give the speeds of the state under initial:");
     return false;
   }
   for (int j = 0; j < ns; ++j) x[std::size_t(nq + j)] = 0;

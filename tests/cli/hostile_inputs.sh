@@ -94,7 +94,7 @@ YAML
 "$gen" simulate "$dir/particle_scene.yaml" -o "$dir/particle.csv" -q || fail "simulating it fails"
 # x = cos(2 t) (omega = sqrt(k/m) = 2): at t = 1, cos(2) = -0.4161468365; dopri5 at rtol 1e-10 is
 # within 1e-8 of it
-awk -F, 'NR == 4 { d = $2 + 0.4161468365471424; if (d < 0) d = -d; exit !(d < 1e-8) }' "$dir/particle.csv" ||
+grep -v '^#' "$dir/particle.csv" | awk -F, 'NR == 4 { d = $2 + 0.4161468365471424; if (d < 0) d = -d; exit !(d < 1e-8) }' ||
   fail "particle x(1) is not cos(2): $(cat "$dir/particle.csv")"
 
 # Tiny and long literals are emitted as long doubles (they failed as "a bug in maggi-gen").

@@ -128,7 +128,7 @@ TEST_CASE("singular sets: simplest form, stated once", "[derive][singular]") {
   CHECK(set.where().find("l = 0") != std::string::npos);
   CHECK(set.where().find("cos") == std::string::npos);  // stated once, solved
   maggi::SingularSet circle{"pivot", maggi::simplest_pivot(2 * (x * x + y * y) / l), 0};
-  CHECK(circle.where() == "x^2+y^2 = 0");
+  CHECK((circle.where() == "x^2+y^2 = 0" || circle.where() == "y^2+x^2 = 0"));  // GiNaC orders the terms
   // bounded: a long factor is cut, with the count of operations and where the full form is
   ex big = 0;
   for (int i = 1; i <= 40; ++i) big += i * pow(x, i) * sin(y * i);

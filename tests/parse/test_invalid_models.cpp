@@ -40,7 +40,7 @@ const Expected kCases[] = {
     {"malformed_symbolic_exponent.yaml", 5, 53, "the exponent must be a number"},
     {"malformed_zero_divisor.yaml", 5, 18, "which is identically zero"},
     {"malformed_pow_zero_zero.yaml", 5, 52, "pow(0,0) is undefined"},
-    {"malformed_nan_default.yaml", 4, 17, "default value of parameter 'm' is not a finite number"},
+    {"malformed_nan_default.yaml", 4, 17, "default value of parameter 'm' is not a constant"},
     {"malformed_macro_name.yaml", 4, 30, "parameter 'M_PI' is a reserved word"},
     {"malformed_library_model_name.yaml", 2, 7, "model name 'exit' is a function or type of the C library"},
 };

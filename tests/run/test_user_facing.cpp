@@ -129,14 +129,14 @@ TEST_CASE(
   req.scene_path =
       scene_file("rates.yaml", "models/sled.yaml",
                  "formulation: maggi\ninitial: {x: 0, y: 0, phi: 0.3, x_dot: 0.6, y_dot: 0.18557, "
-                 "phi_dot: 2}\nt_end: 1\noutput_interval: 0.5\n");
+                 "phi_dot: 2}\noutputs: [state, residuals]\nt_end: 1\noutput_interval: 0.5\n");
   // y_dot off tan(0.3) x_dot by 3e-5: the blade's constraint is violated far outside the 1e-9 check
   s = maggi::run::open_session(req, &code);
   CHECK_FALSE(s);
   CHECK(code == maggi::run::kBadInput);
   req.scene_path = scene_file("rates.yaml", "models/sled.yaml",
                               "formulation: maggi\ninitial: {x: 0, y: 0, phi: 0.3, x_dot: 0.6, y_dot: "
-                              "0.18560174976577395, phi_dot: 2}\nt_end: 1\noutput_interval: 0.5\n");
+                              "0.18560174976577395, phi_dot: 2}\noutputs: [state, residuals]\nt_end: 1\noutput_interval: 0.5\n");
   s = maggi::run::open_session(req, &code);
   REQUIRE(s);
   CHECK(s->problem.model->formulation_kind == "maggi");
