@@ -20,6 +20,20 @@ using detail::split_coeff;
 using ExMap = std::unordered_map<ex, ex, std::hash<ex>, ex_is_equal>;
 using ExSet = std::unordered_set<ex, std::hash<ex>, ex_is_equal>;
 
+// e with its operands replaced by `ops` (in order): a sum, product, power or function call.
+ex with_operands(const ex& e, const exvector& ops) {
+  if (node_kind(e) == Node::add) return add(ops);
+  if (node_kind(e) == Node::mul) return mul(ops);
+  if (node_kind(e) == Node::power) return pow(ops[0], ops[1]);
+  struct Args : map_function {
+    const exvector& v;
+    size_t i = 0;
+    explicit Args(const exvector& x) : v(x) {}
+    ex operator()(const ex&) override { return v[i++]; }
+  } args(ops);
+  return e.map(args);
+}
+
 // Node-level elimination in three walks over the DAG (count uses, emit temporaries post-order,
 // rebuild in terms of them), each distinct node once. Everything known about a node sits in one
 // entry (found by value: one hash lookup per visit instead of one per map), and a product's
@@ -67,19 +81,7 @@ class Cse {
         v.push_back(rebuild(e.op(i)));
         same = same && v.back().is_equal(e.op(i));
       }
-      if (same) r = e;
-      else if (node_kind(e) == Node::add) r = add(v);
-      else if (node_kind(e) == Node::mul) r = mul(v);
-      else if (node_kind(e) == Node::power) r = pow(v[0], v[1]);
-      else {
-        struct Args : map_function {
-          const exvector& v;
-          size_t i = 0;
-          explicit Args(const exvector& x) : v(x) {}
-          ex operator()(const ex&) override { return v[i++]; }
-        } args(v);
-        r = e.map(args);
-      }
+      r = same ? e : with_operands(e, v);
     }
     if (!root) {
       in.rebuilt = r;
@@ -187,21 +189,7 @@ class PairFactoring {
       ops.push_back(replace(e.op(i), products, memo));
       same = same && ops.back().is_equal(e.op(i));  // by value: a sum's terms are rebuilt by op()
     }
-    ex r;
-    if (same) r = e;
-    else if (node_kind(e) == Node::add) r = add(ops);
-    else if (node_kind(e) == Node::mul) r = mul(ops);
-    else if (node_kind(e) == Node::power) r = pow(ops[0], ops[1]);
-    else {
-      // a function of its rewritten arguments, in order
-      struct Args : map_function {
-        const exvector& v;
-        size_t i = 0;
-        explicit Args(const exvector& x) : v(x) {}
-        ex operator()(const ex&) override { return v[i++]; }
-      } args(ops);
-      r = e.map(args);
-    }
+    ex r = same ? e : with_operands(e, ops);
     if (products ? node_kind(r) == Node::mul : node_kind(r) == Node::add) r = apply_chosen(r, products);
     memo.emplace(e, r);
     return r;
