@@ -7,7 +7,10 @@
 # compiling models, which an instrumented build would not check more.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMAGGI_SANITIZE=ON -DMAGGI_WERROR=ON >/dev/null
+# No -Werror here: GCC 12 under -fsanitize=address reports -Wmaybe-uninitialized inside libstdc++'s
+# own <regex>/<functional> (false positives of the instrumented code); the normal build of
+# scripts/test.sh is the warnings-as-errors gate for the project's code.
+cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMAGGI_SANITIZE=ON -DMAGGI_WERROR=OFF >/dev/null
 cmake --build build-asan --target maggi-gen test_parse test_derive test_emit --parallel "$(nproc)"
 # leaks: GiNaC keeps its flyweights until exit, which LeakSanitizer would report
 export ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
