@@ -2,6 +2,7 @@
 # Installs what is missing, builds, and runs the whole test suite (ctest).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/setup.sh
+# the whole suite builds the project's own code with warnings as errors (MAGGI_WERROR=OFF to relax)
+MAGGI_WERROR="${MAGGI_WERROR:-ON}" scripts/setup.sh
 cd build
 ctest --output-on-failure --parallel "$(nproc)" --timeout 900
