@@ -6,6 +6,7 @@
 #   scripts/fuzz.sh 3600     # an hour
 set -euo pipefail
 cd "$(dirname "$0")/.."
+. scripts/ccache_env.sh
 seconds=${1:-60}
 CXX=${FUZZ_CXX:-clang++-14}
 cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER="$CXX" -DMAGGI_FUZZ=ON \

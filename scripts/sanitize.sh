@@ -7,10 +7,15 @@
 # compiling models, which an instrumented build would not check more.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+. scripts/ccache_env.sh
 # No -Werror here: GCC 12 under -fsanitize=address reports -Wmaybe-uninitialized inside libstdc++'s
 # own <regex>/<functional> (false positives of the instrumented code); the normal build of
 # scripts/test.sh is the warnings-as-errors gate for the project's code.
-cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMAGGI_SANITIZE=ON -DMAGGI_WERROR=OFF >/dev/null
+# -O1 -g1 (line tables only): instrumented -O2 -g takes 2.3x the compile time (src/run/linearize.cpp:
+# 221 s CPU against 95 s with g++ 12); -O1 is what the ASan documentation recommends, and reports keep
+# their frames and lines.
+cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1 -g1" -DMAGGI_SANITIZE=ON \
+  -DMAGGI_WERROR=OFF >/dev/null
 cmake --build build-asan --target maggi-gen test_parse test_derive test_emit --parallel "$(nproc)"
 # leaks: GiNaC keeps its flyweights until exit, which LeakSanitizer would report
 export ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1

@@ -3,10 +3,12 @@
 # (scripts/run-sled.sh: the CLI only), or everything (scripts/test.sh). Safe to run again.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+. scripts/ccache_env.sh
 
 packages=(g++ cmake ninja-build pkg-config libginac-dev libcln-dev libeigen3-dev libfmt-dev catch2
           libyaml-cpp-dev libcli11-dev libboost-dev libsundials-dev texlive-latex-base poppler-utils
-          clang-14 libclang-rt-14-dev)  # clang: the fuzzing stage of .ci/run (scripts/fuzz.sh)
+          clang-14 libclang-rt-14-dev  # clang: the fuzzing stage of .ci/run (scripts/fuzz.sh)
+          ccache)  # the compiler launcher when present (scripts/ccache_env.sh)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
