@@ -133,7 +133,7 @@ for r in rows:
     line += f"{r['first row']:>13.2f}{r['background']:>12.1f}{ref / r['auto cold'][0]:>18.1f}x"
     cref = r["old cold"][1] if before else r["compiled cold"][1]
     line += f"{cref / max(r['auto cold'][1], 1e-9):>17.1f}x"
-    if instructions: line += f"{r['instructions'] / 1e9:>13.2f}G"
+    if instructions: line += f"{r['instructions'] / 1e9:>13.3f}G"
     line += f"{r['load'] + '-' + r['load after']:>12}"
     print(line)
 print()
