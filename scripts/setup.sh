@@ -6,7 +6,8 @@ cd "$(dirname "$0")/.."
 
 packages=(g++ cmake ninja-build pkg-config libginac-dev libcln-dev libeigen3-dev libfmt-dev catch2
           libyaml-cpp-dev libcli11-dev libboost-dev libsundials-dev texlive-latex-base poppler-utils
-          clang-14 libclang-rt-14-dev)  # clang: the fuzzing stage of .ci/run (scripts/fuzz.sh)
+          clang-14 libclang-rt-14-dev   # clang: the fuzzing stage of .ci/run (scripts/fuzz.sh)
+          libopenmpi-dev openmpi-bin)   # optional: maggi-gen sweep under mpirun (issue 17)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

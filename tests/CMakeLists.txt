@@ -94,6 +94,21 @@ if(TARGET maggi_run)
   add_test(NAME cli_hostile_inputs
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/hostile_inputs.sh $<TARGET_FILE:maggi-gen> ${PROJECT_SOURCE_DIR})
 endif()
+# Issue 17: maggi-gen sweep (bit-for-bit rows, thread-count independence, failing runs, located
+# errors; the same table under mpirun -n 2 when the runtime is built with MPI)
+if(TARGET maggi_run)
+  foreach(case simulate threads failing design errors)
+    add_test(NAME sweep_${case}
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep.sh ${case} $<TARGET_FILE:maggi-gen> ${PROJECT_SOURCE_DIR})
+    set_tests_properties(sweep_${case} PROPERTIES ENVIRONMENT MAGGI_TEST_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/sweep-cache)
+  endforeach()
+  if(MAGGI_SWEEP_MPIEXEC)
+    add_test(NAME sweep_mpi
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep.sh mpi $<TARGET_FILE:maggi-gen> ${PROJECT_SOURCE_DIR}
+              ${MAGGI_SWEEP_MPIEXEC})
+    set_tests_properties(sweep_mpi PROPERTIES ENVIRONMENT MAGGI_TEST_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/sweep-cache)
+  endif()
+endif()
 add_test(NAME simplify_never_worse
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/simplify_never_worse.sh $<TARGET_FILE:maggi-gen> ${PROJECT_SOURCE_DIR})
 add_test(NAME latex_sled_golden

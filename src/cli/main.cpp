@@ -15,13 +15,14 @@ int main(int argc, char** argv) {
   if (argc > 1 && std::string(argv[1]) == "simulate") return maggi::run::simulate_main(argc - 1, argv + 1);
   if (argc > 1 && std::string(argv[1]) == "work-precision") return maggi::run::work_precision_main(argc - 1, argv + 1);
   if (argc > 1 && std::string(argv[1]) == "linearize") return maggi::run::linearize_main(argc - 1, argv + 1);
+  if (argc > 1 && std::string(argv[1]) == "sweep") return maggi::run::sweep_main(argc - 1, argv + 1);
 #endif
   CLI::App app{
       "maggi-gen: Maggi's equations of motion and constraint reactions from a model file.\n"
       "Derives E_i(T), the completed constraint matrix a and its inverse, Maggi's reaction-free\n"
       "equations (35b) and the reactions (50), and emits a self-contained C++ header.\n"
       "Subcommands (when built with the runtime): simulate SCENE.yaml, work-precision SCENE.yaml,\n"
-      "linearize SCENE.yaml.",
+      "linearize SCENE.yaml, sweep SCENE.yaml.",
       "maggi-gen"};
   app.set_version_flag("--version", std::string("maggi-gen ") + maggi::kVersion);
   app.footer(

@@ -18,10 +18,13 @@ add_library(maggi_run STATIC
   linearize.cpp
   linearize_command.cpp
   model_source.cpp
+  mpi.cpp
   report.cpp
   scene.cpp
   session.cpp
   simulate.cpp
+  sweep.cpp
+  sweep_command.cpp
   time_function.cpp
   work_precision.cpp)
 # headers are included as "run/..." like the stages' ("driver/...")
@@ -34,3 +37,18 @@ maggi_warnings(maggi_run)
 # Boost 1.74's uBLAS (needed by odeint's rosenbrock4) calls std::allocator::construct, removed in
 # C++20: this one file is compiled as C++17 (its interface, integrate.hpp, is plain C++17).
 set_source_files_properties(integrate.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")
+
+# sweep under mpirun (issue 17): optional; without MPI, mpi.cpp is the one-process case and a
+# binary started by mpirun says so
+set(MPI_CXX_SKIP_MPICXX TRUE)  # the C API only (no deprecated C++ bindings)
+find_package(MPI COMPONENTS CXX QUIET)
+if(MPI_CXX_FOUND)
+  message(STATUS "sweep: MPI found (MPI ${MPI_CXX_VERSION}): maggi-gen sweep runs under mpirun")
+  target_link_libraries(maggi_run PRIVATE MPI::MPI_CXX)
+  set_source_files_properties(mpi.cpp PROPERTIES COMPILE_DEFINITIONS MAGGI_HAVE_MPI=1)
+  # for tests/ (a sibling directory does not see this one's variables)
+  set(MAGGI_SWEEP_MPIEXEC "${MPIEXEC_EXECUTABLE}" CACHE INTERNAL "mpirun for the sweep_mpi test")
+else()
+  message(STATUS "sweep: MPI not found (libopenmpi-dev): maggi-gen sweep runs threads only")
+  set(MAGGI_SWEEP_MPIEXEC "" CACHE INTERNAL "mpirun for the sweep_mpi test")
+endif()

@@ -14,5 +14,6 @@ inline constexpr const char* kExitCodesHelp =
 int simulate_main(int argc, char** argv);
 int work_precision_main(int argc, char** argv);
 int linearize_main(int argc, char** argv);  // maggi-gen linearize SCENE.yaml (issue 12)
+int sweep_main(int argc, char** argv);      // maggi-gen sweep SCENE.yaml (issue 17)
 
 }  // namespace maggi::run

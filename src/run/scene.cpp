@@ -147,11 +147,13 @@ class SceneReader {
         read_stabilization(v, sc.stabilization);
       } else if (key == "operating_point") {
         read_operating_point(kv.first, v, sc);
+      } else if (key == "sweep") {
+        // read by maggi-gen sweep (run/sweep.hpp, read_sweep); other commands run the scene as it is
       } else {
         error(at(kv.first), "unknown key '" + key + "' in scene",
               "scene keys: model, description, effects, fixed, parameters, inputs, initial, velocities, "
               "t_start, t_end, output_interval, outputs, integrator, analytic, work_precision, formulation, "
-              "stabilization, operating_point");
+              "stabilization, operating_point, sweep");
       }
     }
     for (const auto& f : sc.request.fixed)
@@ -605,6 +607,18 @@ const Scene& with_rates_completed(const Scene& sc, const CompiledModel& m, const
 
 }  // namespace
 
+bool is_autonomous(const Problem& pb) {
+  if (!pb.time_inputs.empty()) return false;
+  const CompiledModel& m = *pb.model;
+  std::vector<double> a(std::size_t(m.n_state)), b(a.size());
+  m.f64.rhs(pb.t0(), pb.x0.data(), pb.p.data(), pb.u.data(), a.data());
+  for (double dt : {0.37, 1.91, -2.3}) {
+    m.f64.rhs(pb.t0() + dt, pb.x0.data(), pb.p.data(), pb.u.data(), b.data());
+    if (a != b) return false;
+  }
+  return true;
+}
+
 std::optional<Problem> bind_scene(const Scene& scene, std::shared_ptr<const CompiledModel> model,
                                   Diagnostics& diags, const maggi::Specialization* sp, const SpeedRows* speed_rows) {
   const std::size_t before = diags.all().size();
@@ -747,15 +761,7 @@ std::optional<Problem> bind_scene(const Scene& scene, std::shared_ptr<const Comp
   if (have_velocities && !speeds_from_velocities(sc, m, pb, pb.x0, diags, speed_rows)) return std::nullopt;
 
   // autonomy: constant inputs and xdot unchanged when only t moves (bitwise)
-  pb.autonomous = pb.time_inputs.empty();
-  if (pb.autonomous) {
-    std::vector<double> a(std::size_t(m.n_state)), b(a.size());
-    m.f64.rhs(pb.t0(), pb.x0.data(), pb.p.data(), pb.u.data(), a.data());
-    for (double dt : {0.37, 1.91, -2.3}) {
-      m.f64.rhs(pb.t0() + dt, pb.x0.data(), pb.p.data(), pb.u.data(), b.data());
-      if (a != b) pb.autonomous = false;
-    }
-  }
+  pb.autonomous = is_autonomous(pb);
 
   if (sc.analytic == "free_sled") {
     std::string why = "the inputs depend on t";

@@ -130,6 +130,10 @@ struct Problem {
   double t_end() const { return times.back(); }
 };
 
+// Constant inputs and xdot unchanged when only t moves (bitwise, at x0): bind_scene's test, for
+// callers that change a bound problem's p, u or x0 (sweep).
+bool is_autonomous(const Problem& pb);
+
 // The model's own speeds as linear functions of the coordinate rates (its quasi-velocity rows,
 // Eq. 19), w_b = sum_i c_bi(q,t) q'_i + c_b0(q,t), so that initial: may give them in a formulation
 // whose state does not hold them (the null space); the open session forms them from the model file.

@@ -326,6 +326,7 @@ std::optional<Session> open_session(const SessionRequest& req, int* exit_code) {
     s.backend_reason = "--backend interpreted: the tape evaluator, no compiler";
   } else if (backend == "compiled") {
     model = build_model(*header, name, s.build_options, &s.build, &error);
+    s.object = model;
     if (model && tp) model = completed_model(model, *tp, &error);
     s.backend_reason = s.build.cache_hit ? "the cached object" : fmt::format("compiled now ({:.2f} s)", s.build.seconds);
     if (!req.header_path.empty()) s.backend_reason += "; --header gives no tape, so every kernel is compiled";
@@ -335,6 +336,7 @@ std::optional<Session> open_session(const SessionRequest& req, int* exit_code) {
     std::string damaged;
     model = load_cached(*header, name, s.build_options, &s.build, &damaged);
     if (model) {
+      s.object = model;
       model = completed_model(model, *tp, &error);
       s.backend_reason = "auto: the cached object";
     } else {
@@ -372,6 +374,8 @@ std::optional<Session> open_session(const SessionRequest& req, int* exit_code) {
   }
   s.formulation_choice = formulation_choice_of(*header);
   s.specialization = std::move(specialization);
+  s.tape = std::move(tp);
+  s.speed_rows = speed_rows;
   s.scene = std::move(*scene);
   s.problem = std::move(*problem);
   *exit_code = kOk;

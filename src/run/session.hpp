@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "driver/pipeline.hpp"
+#include "emit/tape.hpp"
 #include "run/compiled_model.hpp"
 #include "run/scene.hpp"
 
@@ -54,6 +55,13 @@ struct Session {
   std::string backend_reason;  // why, for the summary (a background compile, a damaged entry, ...)
   // the header's formulation_choice: its formulation and why (what `auto` chose); "" if it does not say
   std::string formulation_choice;
+  // What a second copy of the model is made from (sweep: one per worker thread, since an
+  // evaluator serves one thread at a time): the tape (none with --header), the compiled object
+  // before the evaluator completed it (nullptr for the interpreted backend), and the model's
+  // speed rows when the scene's speeds come from velocities: or the model's own speeds.
+  std::optional<tape::Tape> tape;
+  std::shared_ptr<const CompiledModel> object;
+  std::optional<SpeedRows> speed_rows;
 };
 
 struct SessionRequest {
