@@ -82,8 +82,7 @@ for scene, study in [("bench/sweep/sled.yaml", "sled"), ("bench/sweep/ntrailer_N
         for c, v in zip(cols, f[1:]):
             if c.startswith("initial."): sets += ["--set", f"{c[8:]}={v}"]
             elif study == "sled": sets += ["--set", f"{c}={v}"]
-        if study != "sled":  # an input is not a --set: the loop runs the scene's own F (same cost)
-            sets = [s for s in sets]
+        # (an input is not a --set: the n-trailer loop runs the scene's own F with the row's v)
         walls.append(timed([gen, "simulate", scene, "--backend", "compiled", "-q"] + sets))
     loop_per_run = sum(walls) / len(walls)
     r = dict(study=study, n=n, ok=ok, w1=w1, w2=w2, wm=wm, loop=loop_per_run, startup=startup,
