@@ -10,7 +10,7 @@ parameters: {m: 1.0, I: 0.4, s: 0.25}
 initial: {x: 0, y: 0, phi: 0, v: 0.3, w: 2.0}
 t_end: 20
 output_interval: 0.1
-outputs: [state, energy, residuals]
+outputs: [state, reactions, energy, residuals]   # as sled_free.yaml: one compiled object serves both
 integrator: {method: dopri5, rtol: 1e-10, atol: 1e-13}
 sweep:
   parameters:

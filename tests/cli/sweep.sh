@@ -71,7 +71,19 @@ simulate)
         fail "$backend run $run: sweep final $fx,$fy,$fphi,$fv,$fw, simulate $x,$y,$phi,$sv,$sw"
     done
   done
-  echo "sweep rows equal simulate bit for bit (both backends, runs 0, 5, 11)"
+  # speeds from velocities: (each run's state bound as a scene, before the workers) and a swept
+  # input (the constant of every run): sled_forced.yaml's point s = 0.3, Y = 0.125
+  sed "s|model: ../sled.yaml|model: $src/models/sled.yaml|" "$src/models/scenes/sled_forced.yaml" >"$dir/forced.yaml"
+  cp "$dir/forced.yaml" "$dir/forced_sweep.yaml"
+  printf 'sweep:\n  parameters:\n    s: {values: [0.1, 0.3]}\n  inputs:\n    Y: {values: [0.125]}\n' >>"$dir/forced_sweep.yaml"
+  "$gen" sweep "$dir/forced_sweep.yaml" --backend interpreted --threads 2 -o "$dir/f.csv" -q || fail "sweep of sled_forced"
+  final=$(grep -v '^#' "$dir/f.csv" | awk -F, '$1 == 1 { print $5 "," $6 "," $7 "," $8 "," $9 }')
+  sed 's/s: 0.25/s: 0.3/; s/^  Y: 0$/  Y: 0.125/' "$dir/forced.yaml" >"$dir/forced_one.yaml"
+  grep -q '^  Y: 0.125$' "$dir/forced_one.yaml" || fail "the scene's Y line moved"
+  "$gen" simulate "$dir/forced_one.yaml" --backend interpreted -o "$dir/fo.csv" -q || fail "simulate of sled_forced"
+  last=$(grep -v '^#' "$dir/fo.csv" | tail -1 | cut -d, -f2-6)
+  [ "$final" = "$last" ] || fail "sled_forced: sweep final $final, simulate $last"
+  echo "sweep rows equal simulate bit for bit (both backends, runs 0, 5, 11; speeds from velocities:, a swept input)"
   ;;
 threads)
   # one backend throughout (auto would switch to the compiled object once its background compile ends)
