@@ -34,7 +34,7 @@ class SweepReader {
  public:
   SweepReader(const std::string& path, Diagnostics& diags) : path_(path), diags_(diags) {}
 
-  std::optional<SweepSpec> read() {
+  std::optional<SweepStudy> read() {
     YAML::Node root;
     try {
       root = YAML::LoadFile(path_);
@@ -46,7 +46,7 @@ class SweepReader {
             "a scene is a YAML mapping: key: value, nested maps indented consistently");
       return std::nullopt;
     }
-    SweepSpec spec;
+    SweepStudy spec;
     YAML::Node sw = root.IsMap() ? root["sweep"] : YAML::Node();
     if (!sw) {
       error({path_, 1, 1}, "the scene has no sweep: section",
@@ -151,7 +151,7 @@ class SweepReader {
     return false;
   }
 
-  void read_axis(SweepAxis::Target target, const YAML::Node& key, const YAML::Node& v, SweepSpec& spec) {
+  void read_axis(SweepAxis::Target target, const YAML::Node& key, const YAML::Node& v, SweepStudy& spec) {
     SweepAxis a;
     a.target = target;
     a.name = key.Scalar();
@@ -312,18 +312,18 @@ std::string SweepAxis::column() const {
   return target == Target::initial ? "initial." + name : name;
 }
 
-long SweepSpec::runs() const {
+long SweepStudy::runs() const {
   long n = std::max(samples, 1L);
   for (const auto& a : axes)
     if (a.kind == SweepAxis::Kind::grid) n *= long(a.values.size());
   return n;
 }
 
-std::optional<SweepSpec> read_sweep(const std::string& scene_path, Diagnostics& diags) {
+std::optional<SweepStudy> read_sweep(const std::string& scene_path, Diagnostics& diags) {
   return SweepReader(scene_path, diags).read();
 }
 
-std::vector<double> sweep_design(const SweepSpec& spec) {
+std::vector<double> sweep_design(const SweepStudy& spec) {
   const std::size_t A = spec.axes.size();
   const long runs = spec.runs(), S = std::max(spec.samples, 1L);
   std::vector<double> d(std::size_t(runs) * A);
@@ -363,7 +363,7 @@ std::vector<double> sweep_design(const SweepSpec& spec) {
   return d;
 }
 
-std::optional<SweepPlan> SweepPlan::make(SweepSpec spec, const Scene& scene, const Problem& base,
+std::optional<SweepPlan> SweepPlan::make(SweepStudy spec, const Scene& scene, const Problem& base,
                                          const RunSettings& rs, const maggi::Specialization* sp,
                                          const SpeedRows* speed_rows, Diagnostics& diags) {
   SweepPlan plan;
@@ -501,17 +501,17 @@ void SweepPlan::apply(long run, Problem& pb) const {
   pb.autonomous = is_autonomous(pb);
 }
 
-std::vector<SweepResult> run_sweep(const SweepPlan& plan, long first, long last,
-                                   const std::vector<std::shared_ptr<const CompiledModel>>& models,
-                                   const SweepOptions& options) {
-  std::vector<SweepResult> results(std::size_t(std::max(0L, last - first)));
+std::vector<SweepRun> run_sweep(const SweepPlan& plan, long first, long last,
+                                const std::vector<std::shared_ptr<const CompiledModel>>& models,
+                                const SweepRunOptions& options) {
+  std::vector<SweepRun> results(std::size_t(std::max(0L, last - first)));
   std::atomic<long> next{first}, done{0};
   const auto worker = [&](std::shared_ptr<const CompiledModel> model) {
     Problem pb = plan.base;  // this thread's: its own p, u, x0 and kernels
     pb.model = std::move(model);
     Trajectory<double> tr;
     for (long r; (r = next.fetch_add(1)) < last; done.fetch_add(1)) {
-      SweepResult& res = results[std::size_t(r - first)];
+      SweepRun& res = results[std::size_t(r - first)];
       const auto start = std::chrono::steady_clock::now();
       if (!plan.bind_errors.empty() && !plan.bind_errors[std::size_t(r)].empty()) {
         res.error = plan.bind_errors[std::size_t(r)];
@@ -570,7 +570,7 @@ std::string sweep_header_row(const SweepPlan& plan) {
   return s + ",max_residual,energy_drift,rhs_evals,steps,wall_s\n";
 }
 
-std::string sweep_row(const SweepPlan& plan, long run, const SweepResult& r) {
+std::string sweep_row(const SweepPlan& plan, long run, const SweepRun& r) {
   const std::size_t A = plan.spec.axes.size();
   std::string s = fmt::format("{}", run);
   for (std::size_t a = 0; a < A; ++a) s += "," + number_text(plan.design[std::size_t(run) * A + a]);

@@ -30,7 +30,7 @@ struct SweepAxis {
   std::string column() const;  // "m", "X", "initial.w"
 };
 
-struct SweepSpec {
+struct SweepStudy {
   SourceLoc at;
   std::vector<SweepAxis> axes;  // in the file's order (the table's column order)
   long samples = 0;             // draws of the random axes per grid point (0: no random axes)
@@ -41,16 +41,16 @@ struct SweepSpec {
 
 // The `sweep:` section of a scene file, checked alone (names are checked against the model by
 // SweepPlan::make): nullopt with located errors in diags; a scene without one is an error too.
-std::optional<SweepSpec> read_sweep(const std::string& scene_path, Diagnostics& diags);
+std::optional<SweepStudy> read_sweep(const std::string& scene_path, Diagnostics& diags);
 
 // The values of every run, runs() x axes.size(), row-major. Run r is grid point r / samples,
 // sample r % samples (grids vary the last axis fastest). A random value depends on (seed, run id,
 // axis) only (a counter-based generator, SplitMix64), LHS strata on (seed, grid point, axis): the
 // design is the same whatever the thread or rank count.
-std::vector<double> sweep_design(const SweepSpec& spec);
+std::vector<double> sweep_design(const SweepStudy& spec);
 
 // One run's outcome.
-struct SweepResult {
+struct SweepRun {
   bool ok = false;
   std::string error;                // the integration's error text when !ok
   std::vector<double> final_state;  // x(t_end) (empty when !ok)
@@ -64,7 +64,7 @@ struct SweepResult {
 // and, when the scene's speeds are solved from velocities: (or given in the model's own speeds),
 // every run's initial state bound up front (bind_scene, which may do symbolic work).
 struct SweepPlan {
-  SweepSpec spec;
+  SweepStudy spec;
   std::vector<double> design;  // sweep_design(spec)
   Problem base;
   RunSettings settings;
@@ -75,7 +75,7 @@ struct SweepPlan {
   std::vector<std::string> state_names;
   bool has_residuals = false, has_energy = false;
 
-  static std::optional<SweepPlan> make(SweepSpec spec, const Scene& scene, const Problem& base,
+  static std::optional<SweepPlan> make(SweepStudy spec, const Scene& scene, const Problem& base,
                                        const RunSettings& rs, const maggi::Specialization* sp,
                                        const SpeedRows* speed_rows, Diagnostics& diags);
   long runs() const { return spec.runs(); }
@@ -84,7 +84,7 @@ struct SweepPlan {
   void apply(long run, Problem& pb) const;
 };
 
-struct SweepOptions {
+struct SweepRunOptions {
   std::string trajectories_dir;  // non-empty: DIR/run_NNNNNN.csv per run (the scene's outputs)
   std::vector<std::string> trajectory_comments;
   // called now and then from the calling thread with the number of runs done
@@ -94,15 +94,15 @@ struct SweepOptions {
 // Runs the plan's runs [first, last) on one thread per model (a shared counter hands out run ids;
 // each model's kernel workspace serves its thread only, so make them before: one per thread, of
 // one code); results in run order. A run that fails is recorded and the others go on.
-std::vector<SweepResult> run_sweep(const SweepPlan& plan, long first, long last,
-                                   const std::vector<std::shared_ptr<const CompiledModel>>& models,
-                                   const SweepOptions& options);
+std::vector<SweepRun> run_sweep(const SweepPlan& plan, long first, long last,
+                                const std::vector<std::shared_ptr<const CompiledModel>>& models,
+                                const SweepRunOptions& options);
 
 // The table: a header row, then one row per run: run, the varied values, status (ok, or the error
 // in quotes), final.STATE..., max_residual, energy_drift, rhs_evals, steps, wall_s (last, the only
 // column that differs between reruns). Numbers as the shortest text that reads back to the same
 // double.
 std::string sweep_header_row(const SweepPlan& plan);
-std::string sweep_row(const SweepPlan& plan, long run, const SweepResult& r);
+std::string sweep_row(const SweepPlan& plan, long run, const SweepRun& r);
 
 }  // namespace maggi::run

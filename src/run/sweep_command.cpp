@@ -137,7 +137,7 @@ int sweep_body(int argc, char** argv, const mpi::World& world) {
   const std::vector<std::string> comments{
       fmt::format("maggi-gen {} sweep {}: model {}", maggi::kVersion, sc.path, pb.model->name),
       "formulation " + formulation, "method " + describe(rs), "backend " + session->backend};
-  SweepOptions options;
+  SweepRunOptions options;
   if (!traj_dir.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(traj_dir, ec);
@@ -167,7 +167,7 @@ int sweep_body(int argc, char** argv, const mpi::World& world) {
   std::string mine;
   long failed = 0, rhs = 0;
   for (long r = first; r < last; ++r) {
-    const SweepResult& res = results[std::size_t(r - first)];
+    const SweepRun& res = results[std::size_t(r - first)];
     mine += sweep_row(*plan, r, res);
     failed += res.ok ? 0 : 1;
     rhs += res.rhs_evals;
