@@ -12,7 +12,7 @@ MAGGI = ["rk4", "dopri5", "rkf78", "bulirsch_stoer", "rosenbrock4", "cvode_adams
 SCIPY = ["RK45", "DOP853", "LSODA", "Radau"]
 # comparable pairs: same method (Dormand-Prince 5(4)), high order explicit, implicit stiff
 PAIRS = [("RK45", "dopri5"), ("DOP853", "rkf78"), ("DOP853", "bulirsch_stoer"), ("Radau", "rosenbrock4"),
-         ("LSODA", "cvode_adams")]
+         ("LSODA", "cvode_adams"), ("BDF", "cvode_bdf"), ("LSODA", "cvode_bdf")]
 
 
 def best_times(rows, nfev_key, ok):
@@ -35,12 +35,18 @@ def fmt(ms):
 
 def main():
     maggi_csv, scipy_csv = sys.argv[1], sys.argv[2]
+    global MAGGI, SCIPY, PAIRS
     with open(maggi_csv) as fh:
         # skip the '#' line (scene, load); rows at the reference floor are not accuracy
-        maggi = best_times(list(csv.DictReader(l for l in fh if not l.startswith("#"))), "rhs_evals",
-                           lambda r: r["status"] == "ok" and r.get("max_at_floor", "0") == "0")
+        mrows = list(csv.DictReader(l for l in fh if not l.startswith("#")))
+        maggi = best_times(mrows, "rhs_evals", lambda r: r["status"] == "ok" and r.get("max_at_floor", "0") == "0")
     with open(scipy_csv) as fh:
-        scipy = best_times(list(csv.DictReader(fh)), "nfev", lambda r: r["success"] == "True")
+        srows = list(csv.DictReader(fh))
+        scipy = best_times(srows, "nfev", lambda r: r["success"] == "True")
+    # the methods the two runs have (the sled's run has all; the stiff and long scenes a subset)
+    MAGGI = [m for m in MAGGI if any(r["method"] == m for r in mrows)]
+    SCIPY = [m for m in dict.fromkeys(r["method"] for r in srows)]
+    PAIRS = [(s, m) for s, m in PAIRS if s in SCIPY and m in MAGGI]
     g = lambda d, m, l: d[(m, l)][0] if (m, l) in d else None
     n = lambda d, m, l: str(d[(m, l)][1]) if (m, l) in d else "-"
     print("time to reach a maximum error (median wall time of the fastest setting that reaches it)\n")

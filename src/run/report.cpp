@@ -404,25 +404,25 @@ bool write_panels_plot(const std::string& path, const std::vector<Panel>& panels
   return write_text(path, s);
 }
 
-std::string loglog_plot_svg(const std::vector<Series>& series, const std::string& title, const std::string& xlabel,
-                            const std::string& ylabel, double floor) {
-  const double W = 720, H = 480, left = 70, right = 150, top = 40, bottom = 50;
-  const double pw = W - left - right, ph = H - top - bottom;
-  double xlo = 1e300, xhi = -1e300, ylo = 1e300, yhi = -1e300;
-  for (const auto& sr : series)
-    for (std::size_t i = 0; i < sr.x.size(); ++i) {
-      if (!(sr.x[i] > 0) || !(sr.y[i] > 0) || !std::isfinite(sr.x[i]) || !std::isfinite(sr.y[i])) continue;
-      xlo = std::min(xlo, std::log10(sr.x[i])), xhi = std::max(xhi, std::log10(sr.x[i]));
-      ylo = std::min(ylo, std::log10(sr.y[i])), yhi = std::max(yhi, std::log10(sr.y[i]));
-    }
-  if (xlo > xhi) xlo = 0, xhi = 1, ylo = 0, yhi = 1;
-  xlo = std::floor(xlo), xhi = std::max(std::ceil(xhi), xlo + 1);
+namespace {
+
+bool plotted(double x, double y) { return x > 0 && y > 0 && std::isfinite(x) && std::isfinite(y); }
+
+// One log-log panel at height `top` of the picture, x over the decades [xlo, xhi].
+std::string loglog_panel(const LogLogPanel& panel, const std::string& xlabel, double top, double xlo, double xhi) {
+  const double W = 720, H = 480, left = 70, right = 150, bottom = 50;
+  const double pw = W - left - right, ph = H - 40 - bottom;
+  double ylo = 1e300, yhi = -1e300;
+  for (const auto& sr : panel.series)
+    for (std::size_t i = 0; i < sr.x.size(); ++i)
+      if (plotted(sr.x[i], sr.y[i])) ylo = std::min(ylo, std::log10(sr.y[i])), yhi = std::max(yhi, std::log10(sr.y[i]));
+  if (ylo > yhi) ylo = 0, yhi = 1;
   ylo = std::floor(ylo), yhi = std::max(std::ceil(yhi), ylo + 1);
+  const double floor = panel.floor;
   const auto X = [&](double v) { return left + (std::log10(v) - xlo) / (xhi - xlo) * pw; };
   const auto Y = [&](double v) { return top + ph - (std::log10(v) - ylo) / (yhi - ylo) * ph; };
-  std::string s = svg_open(W, H);
-  s += fmt::format("<text x=\"{}\" y=\"22\" font-size=\"14\" text-anchor=\"middle\">{}</text>\n",
-                   left + pw / 2, xml_escape(title));
+  std::string s = fmt::format("<text class=\"panel-title\" x=\"{}\" y=\"{}\" font-size=\"14\" text-anchor=\"middle\">{}</text>\n",
+                              left + pw / 2, top - 18, xml_escape(panel.title));
   const int ystep = yhi - ylo > 10 ? 2 : 1;
   for (double e = xlo; e <= xhi; ++e) {
     const double x = left + (e - xlo) / (xhi - xlo) * pw;
@@ -436,10 +436,10 @@ std::string loglog_plot_svg(const std::vector<Series>& series, const std::string
   }
   s += fmt::format("<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"#555\"/>\n", left,
                    top, pw, ph);
-  s += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{}</text>\n", left + pw / 2, H - 12,
+  s += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{}</text>\n", left + pw / 2, top + ph + 38,
                    xml_escape(xlabel));
   s += fmt::format("<text transform=\"translate(16,{}) rotate(-90)\" text-anchor=\"middle\">{}</text>\n",
-                   top + ph / 2, xml_escape(ylabel));
+                   top + ph / 2, xml_escape(panel.ylabel));
   if (floor > 0 && std::log10(floor) >= ylo && std::log10(floor) <= yhi) {
     s += fmt::format("<line x1=\"{0}\" x2=\"{1}\" y1=\"{2:.2f}\" y2=\"{2:.2f}\" stroke=\"#888\" stroke-dasharray=\"6,4\"/>\n",
                      left, left + pw, Y(floor));
@@ -447,13 +447,19 @@ std::string loglog_plot_svg(const std::vector<Series>& series, const std::string
                      left + 4, Y(floor) - 3);
   }
   std::size_t measured = 0;  // colours and legend rows count the measured lines only
-  for (std::size_t k = 0; k < series.size(); ++k) {
-    const auto& sr = series[k];
+  for (const auto& sr : panel.series) {
     const char* col = kPalette[(sr.dashed && measured > 0 ? measured - 1 : measured) % 8];
     std::string pts, marks;
     for (std::size_t i = 0; i < sr.x.size(); ++i) {
-      if (!(sr.x[i] > 0) || !(sr.y[i] > 0) || !std::isfinite(sr.x[i]) || !std::isfinite(sr.y[i])) continue;
+      if (!plotted(sr.x[i], sr.y[i])) continue;
       pts += fmt::format("{:.2f},{:.2f} ", X(sr.x[i]), Y(sr.y[i]));
+      // the repeats' spread of the time: a bar from the fastest to the slowest run
+      if (i < sr.x_lo.size() && i < sr.x_hi.size() && sr.x_lo[i] > 0 && sr.x_hi[i] >= sr.x_lo[i]) {
+        const double a = X(sr.x_lo[i]), b = X(sr.x_hi[i]), y = Y(sr.y[i]);
+        marks += fmt::format("<path class=\"spread\" d=\"M{0:.2f},{2:.2f}H{1:.2f}M{0:.2f},{3:.2f}V{4:.2f}M{1:.2f},{3:.2f}V{4:.2f}\" "
+                             "stroke=\"{5}\" stroke-width=\"1\" fill=\"none\"/>\n",
+                             a, b, y, y - 3, y + 3, col);
+      }
       if (floor > 0 && sr.y[i] <= floor)  // at the reference floor: hollow, not accuracy
         marks += fmt::format("<circle cx=\"{:.2f}\" cy=\"{:.2f}\" r=\"3\" fill=\"white\" stroke=\"{}\"/>\n",
                              X(sr.x[i]), Y(sr.y[i]), col);
@@ -470,10 +476,42 @@ std::string loglog_plot_svg(const std::vector<Series>& series, const std::string
     const double ly = top + 14 + 18 * double(measured++);
     s += fmt::format("<line x1=\"{0}\" x2=\"{1}\" y1=\"{2}\" y2=\"{2}\" stroke=\"{3}\" stroke-width=\"2\"/>\n",
                      left + pw + 12, left + pw + 36, ly, col);
-    s += fmt::format("<text x=\"{}\" y=\"{}\">{}</text>\n", left + pw + 42, ly + 4, xml_escape(sr.label));
+    s += fmt::format("<text class=\"legend\" x=\"{}\" y=\"{}\">{}</text>\n", left + pw + 42, ly + 4, xml_escape(sr.label));
   }
-  s += "</svg>\n";
   return s;
+}
+
+std::pair<double, double> x_decades(const std::vector<LogLogPanel>& panels) {
+  double xlo = 1e300, xhi = -1e300;
+  for (const auto& p : panels)
+    for (const auto& sr : p.series)
+      for (std::size_t i = 0; i < sr.x.size(); ++i)
+        if (plotted(sr.x[i], sr.y[i])) {
+          xlo = std::min(xlo, std::log10(sr.x[i])), xhi = std::max(xhi, std::log10(sr.x[i]));
+          if (i < sr.x_lo.size() && sr.x_lo[i] > 0) xlo = std::min(xlo, std::log10(sr.x_lo[i]));
+          if (i < sr.x_hi.size() && sr.x_hi[i] > 0) xhi = std::max(xhi, std::log10(sr.x_hi[i]));
+        }
+  if (xlo > xhi) return {0, 1};
+  return {std::floor(xlo), std::max(std::ceil(xhi), std::floor(xlo) + 1)};
+}
+
+}  // namespace
+
+std::string loglog_plot_svg(const std::vector<Series>& series, const std::string& title, const std::string& xlabel,
+                            const std::string& ylabel, double floor) {
+  const std::vector<LogLogPanel> one{{title, ylabel, series, floor}};
+  const auto [xlo, xhi] = x_decades(one);
+  return svg_open(720, 480) + loglog_panel(one[0], xlabel, 40, xlo, xhi) + "</svg>\n";
+}
+
+std::string loglog_panels_svg(const std::vector<LogLogPanel>& panels, const std::string& title,
+                              const std::string& xlabel) {
+  const double panel_h = 480, top = 70;
+  const auto [xlo, xhi] = x_decades(panels);
+  std::string s = svg_open(720, top + panel_h * double(panels.size()));
+  s += fmt::format("<text x=\"360\" y=\"22\" font-size=\"12\" text-anchor=\"middle\">{}</text>\n", xml_escape(title));
+  for (std::size_t k = 0; k < panels.size(); ++k) s += loglog_panel(panels[k], xlabel, top + panel_h * double(k), xlo, xhi);
+  return s + "</svg>\n";
 }
 
 bool write_csv(const std::string& path, const Columns& c, const std::vector<std::string>& comments) {

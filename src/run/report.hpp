@@ -57,12 +57,24 @@ struct Series {
   std::string label;
   std::vector<double> x, y;  // plotted as log10
   bool dashed = false;        // a bound drawn beside a measured line (no marks, no legend entry)
+  // optional, beside x: the spread of each point's x (the repeats' fastest and slowest run),
+  // drawn as a horizontal bar with end caps (class "spread")
+  std::vector<double> x_lo = {}, x_hi = {};
 };
 // Log-log lines (work-precision): x axis wall time, y axis error.
 // floor > 0: points with y <= floor are drawn hollow, at a dashed line labelled "reference floor"
 // (their error is not resolved by the reference).
 std::string loglog_plot_svg(const std::vector<Series>& series, const std::string& title, const std::string& xlabel,
                             const std::string& ylabel, double floor = 0);
+// Several log-log panels stacked on one shared x axis (the work-precision measures): each with its
+// title (class "panel-title"), y label, lines, legend and reference floor as above.
+struct LogLogPanel {
+  std::string title, ylabel;
+  std::vector<Series> series;
+  double floor = 0;
+};
+std::string loglog_panels_svg(const std::vector<LogLogPanel>& panels, const std::string& title,
+                              const std::string& xlabel);
 bool write_loglog_plot(const std::string& path, const std::vector<Series>& series,
                        const std::string& title, const std::string& xlabel,
                        const std::string& ylabel, double floor = 0);

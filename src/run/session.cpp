@@ -225,6 +225,33 @@ std::optional<Session> open_session(const SessionRequest& req, int* exit_code) {
   }
 
   if (req.t_end) scene->t_end = *req.t_end;
+  if (!req.formulation.empty()) scene->formulation = req.formulation;
+  if (req.full_model) {
+    for (const auto& f : scene->request.fixed) {
+      char* end = nullptr;
+      const double v = std::strtod(f.text.c_str(), &end);
+      if (end == f.text.c_str() || *end != '\0') {
+        diags.error(f.at, fmt::format("fixed: {} = {} is not a plain number", f.name, f.text),
+                    "give it as a decimal number to compare the full model with the specialized one");
+        std::cerr << format(diags);
+        *exit_code = kBadInput;
+        return std::nullopt;
+      }
+      scene->parameters.push_back(NamedValue{f.name, v, f.at});
+    }
+    scene->request.fixed.clear();
+    // every output kernel the model allows (a model without constraints has no residuals)
+    for (const bool residuals : {true, false}) {
+      Scene trial = *scene;
+      trial.request.outputs.reactions = trial.request.outputs.energy = true;
+      trial.request.outputs.residuals = trial.request.outputs.residuals || residuals;
+      Diagnostics quiet;
+      if (scene_specialization(trial, quiet)) {
+        scene->request = trial.request;
+        break;
+      }
+    }
+  }
   if (!valid_backend(req.backend)) {
     std::cerr << "error: unknown backend '" << req.backend << "'\n  hint: --backend auto, compiled or interpreted\n";
     *exit_code = kUsage;

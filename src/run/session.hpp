@@ -76,6 +76,12 @@ struct SessionRequest {
   // --set NAME=VALUE: a parameter's or an initial value's override (VALUE a number or a constant
   // expression such as pi/4). Parameters are run-time values of the compiled object: no recompile.
   std::vector<std::string> settings;
+  // work-precision --compare: "maggi" or "null_space" overrides the scene's formulation: ("" keeps
+  // it); full_model: the header without the scene's specialization -- fixed: values become run-time
+  // parameters and every output kernel (reactions, energy, residuals where the model has them) is
+  // emitted; the effects stay as the scene selects them (dropping one changes the physics)
+  std::string formulation;
+  bool full_model = false;
 };
 
 // "auto", "compiled", "interpreted"; else nullopt.

@@ -4,6 +4,7 @@
 // estimated by a second reference from another method family.
 #pragma once
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,7 @@ struct Reference {
   // reference's own error: errors within kFloorFactor of it are not resolved.
   std::string check_kind;
   double error_max = 0, error_final = 0, error_energy = 0;
+  double error_reaction = std::numeric_limits<double>::quiet_NaN();  // NaN: no reactions kernel
 };
 inline constexpr double kFloorFactor = 10;
 
@@ -43,6 +45,8 @@ struct Accuracy {
 Accuracy compare(const Problem& pb, const Trajectory<double>& tr, const Reference& ref);
 
 struct WorkPrecisionRow {
+  std::string line;  // the diagram line: the method's name, or "VARIANT" / "VARIANT METHOD" under --compare
+  std::string variant;  // --compare's variant ("" without)
   Method method{};
   double rtol = 0, atol = 0, step = 0;  // step > 0 for fixed-step rows
   Accuracy acc;
@@ -58,6 +62,12 @@ struct SweepOptions {
   int repeats = 5;
   double max_seconds_per_run = 5;  // stop tightening a method once one run takes longer
   bool verbose = false;            // print each row as it finishes
+  // --compare: the variant's name (the rows' line label), its drift control instead of the
+  // scene's, and long double runs instead of double (methods without long double are skipped)
+  std::string variant;
+  bool variant_per_method = false;  // label the lines "VARIANT METHOD" (several methods per variant)
+  std::optional<Stabilization> stabilization;
+  bool long_double = false;
 };
 
 std::vector<WorkPrecisionRow> sweep(const Scene& sc, const Problem& pb, const Reference& ref,
@@ -66,9 +76,24 @@ std::vector<WorkPrecisionRow> sweep(const Scene& sc, const Problem& pb, const Re
 // Wall time of one rhs call with the inputs updated (the integrators' Evaluator::f without its
 // checks), the median of 5 batches of calls at x0 of about 5 ms each: rhs_evals times it is the
 // part of a run's time the equations themselves take (issue 18 item 6).
-double rhs_call_seconds(const Problem& pb);
+double rhs_call_seconds(const Problem& pb, bool long_double = false);
 
 // Fastest wall time (s) of a method whose max error is <= level; < 0 if none reached it.
 double time_to_reach(const std::vector<WorkPrecisionRow>& rows, Method m, double level);
+
+// The error measures of a row (issue 18 item 4), by their CSV column names: max_error (over the
+// grid), final_error (at t_end), energy_drift (max |E - E_ref|), residual (max |constraint
+// residual|), reaction_error (max |lambda - lambda_ref|). NaN where the header lacks the kernel.
+inline constexpr const char* kMeasures[] = {"max_error", "final_error", "energy_drift", "residual", "reaction_error"};
+double measure_of(const Accuracy& a, const std::string& name);
+bool is_measure(const std::string& name);
+
+// What the spread of the repeats allows one to say about the order of the lines at each error
+// level (issue 18 item 3): per level, the lines whose fastest ok setting reaches max error <=
+// level (not at the reference floor), fastest median first; for each neighbouring pair either
+// "A is faster than B at max error <= E" -- only when A's slowest repeat is faster than B's
+// fastest (the min..max ranges do not overlap) -- or "A and B are not ordered" with both ranges.
+std::vector<std::string> ordering_statements(const std::vector<WorkPrecisionRow>& rows,
+                                             const std::vector<double>& levels);
 
 }  // namespace maggi::run

@@ -86,9 +86,13 @@ TEST_CASE("work-precision writes its table and plot", "[commands]") {
   // the limit line "rhs evaluations x cost of one rhs call", one dashed line per method
   std::ifstream svg(dir / "work-precision.svg");
   const std::string text((std::istreambuf_iterator<char>(svg)), std::istreambuf_iterator<char>());
-  std::size_t dashed = 0;
-  for (std::size_t at = text.find("stroke-dasharray=\"4,3\""); at != std::string::npos;
-       at = text.find("stroke-dasharray=\"4,3\"", at + 1))
-    ++dashed;
-  CHECK(dashed == 2);  // header, rk4 at 16 .. 1/512 output intervals, dopri5 at 1e-3 .. 1e-14
+  const auto count = [&](const std::string& what) {
+    std::size_t n = 0;
+    for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+    return n;
+  };
+  // one panel per error measure (at least the grid's and t_end's), each with the two methods'
+  // dashed limits: rk4 at 16 .. 1/512 output intervals, dopri5 at 1e-3 .. 1e-14
+  CHECK(count("class=\"panel-title\"") >= 2);
+  CHECK(count("stroke-dasharray=\"4,3\"") == 2 * count("class=\"panel-title\""));
 }
