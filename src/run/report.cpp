@@ -406,23 +406,28 @@ bool write_panels_plot(const std::string& path, const std::vector<Panel>& panels
 
 namespace {
 
-bool plotted(double x, double y) { return x > 0 && y > 0 && std::isfinite(x) && std::isfinite(y); }
+bool plotted(double x, double y) {
+  return x > 0 && y > 0 && std::isfinite(x) && std::isfinite(y);
+}
 
 // One log-log panel at height `top` of the picture, x over the decades [xlo, xhi].
-std::string loglog_panel(const LogLogPanel& panel, const std::string& xlabel, double top, double xlo, double xhi) {
+std::string loglog_panel(const LogLogPanel& panel, const std::string& xlabel, double top, double xlo,
+                         double xhi) {
   const double W = 720, H = 480, left = 70, right = 150, bottom = 50;
   const double pw = W - left - right, ph = H - 40 - bottom;
   double ylo = 1e300, yhi = -1e300;
   for (const auto& sr : panel.series)
     for (std::size_t i = 0; i < sr.x.size(); ++i)
-      if (plotted(sr.x[i], sr.y[i])) ylo = std::min(ylo, std::log10(sr.y[i])), yhi = std::max(yhi, std::log10(sr.y[i]));
+      if (plotted(sr.x[i], sr.y[i]))
+        ylo = std::min(ylo, std::log10(sr.y[i])), yhi = std::max(yhi, std::log10(sr.y[i]));
   if (ylo > yhi) ylo = 0, yhi = 1;
   ylo = std::floor(ylo), yhi = std::max(std::ceil(yhi), ylo + 1);
   const double floor = panel.floor;
   const auto X = [&](double v) { return left + (std::log10(v) - xlo) / (xhi - xlo) * pw; };
   const auto Y = [&](double v) { return top + ph - (std::log10(v) - ylo) / (yhi - ylo) * ph; };
-  std::string s = fmt::format("<text class=\"panel-title\" x=\"{}\" y=\"{}\" font-size=\"14\" text-anchor=\"middle\">{}</text>\n",
-                              left + pw / 2, top - 18, xml_escape(panel.title));
+  std::string s = fmt::format(
+      "<text class=\"panel-title\" x=\"{}\" y=\"{}\" font-size=\"14\" text-anchor=\"middle\">{}</text>\n",
+      left + pw / 2, top - 18, xml_escape(panel.title));
   const int ystep = yhi - ylo > 10 ? 2 : 1;
   for (double e = xlo; e <= xhi; ++e) {
     const double x = left + (e - xlo) / (xhi - xlo) * pw;
@@ -456,9 +461,11 @@ std::string loglog_panel(const LogLogPanel& panel, const std::string& xlabel, do
       // the repeats' spread of the time: a bar from the fastest to the slowest run
       if (i < sr.x_lo.size() && i < sr.x_hi.size() && sr.x_lo[i] > 0 && sr.x_hi[i] >= sr.x_lo[i]) {
         const double a = X(sr.x_lo[i]), b = X(sr.x_hi[i]), y = Y(sr.y[i]);
-        marks += fmt::format("<path class=\"spread\" d=\"M{0:.2f},{2:.2f}H{1:.2f}M{0:.2f},{3:.2f}V{4:.2f}M{1:.2f},{3:.2f}V{4:.2f}\" "
-                             "stroke=\"{5}\" stroke-width=\"1\" fill=\"none\"/>\n",
-                             a, b, y, y - 3, y + 3, col);
+        marks += fmt::format(
+            "<path class=\"spread\" "
+            "d=\"M{0:.2f},{2:.2f}H{1:.2f}M{0:.2f},{3:.2f}V{4:.2f}M{1:.2f},{3:.2f}V{4:.2f}\" "
+            "stroke=\"{5}\" stroke-width=\"1\" fill=\"none\"/>\n",
+            a, b, y, y - 3, y + 3, col);
       }
       if (floor > 0 && sr.y[i] <= floor)  // at the reference floor: hollow, not accuracy
         marks += fmt::format("<circle cx=\"{:.2f}\" cy=\"{:.2f}\" r=\"3\" fill=\"white\" stroke=\"{}\"/>\n",
@@ -476,7 +483,8 @@ std::string loglog_panel(const LogLogPanel& panel, const std::string& xlabel, do
     const double ly = top + 14 + 18 * double(measured++);
     s += fmt::format("<line x1=\"{0}\" x2=\"{1}\" y1=\"{2}\" y2=\"{2}\" stroke=\"{3}\" stroke-width=\"2\"/>\n",
                      left + pw + 12, left + pw + 36, ly, col);
-    s += fmt::format("<text class=\"legend\" x=\"{}\" y=\"{}\">{}</text>\n", left + pw + 42, ly + 4, xml_escape(sr.label));
+    s += fmt::format("<text class=\"legend\" x=\"{}\" y=\"{}\">{}</text>\n", left + pw + 42, ly + 4,
+                     xml_escape(sr.label));
   }
   return s;
 }
@@ -497,8 +505,8 @@ std::pair<double, double> x_decades(const std::vector<LogLogPanel>& panels) {
 
 }  // namespace
 
-std::string loglog_plot_svg(const std::vector<Series>& series, const std::string& title, const std::string& xlabel,
-                            const std::string& ylabel, double floor) {
+std::string loglog_plot_svg(const std::vector<Series>& series, const std::string& title,
+                            const std::string& xlabel, const std::string& ylabel, double floor) {
   const std::vector<LogLogPanel> one{{title, ylabel, series, floor}};
   const auto [xlo, xhi] = x_decades(one);
   return svg_open(720, 480) + loglog_panel(one[0], xlabel, 40, xlo, xhi) + "</svg>\n";
@@ -509,8 +517,10 @@ std::string loglog_panels_svg(const std::vector<LogLogPanel>& panels, const std:
   const double panel_h = 480, top = 70;
   const auto [xlo, xhi] = x_decades(panels);
   std::string s = svg_open(720, top + panel_h * double(panels.size()));
-  s += fmt::format("<text x=\"360\" y=\"22\" font-size=\"12\" text-anchor=\"middle\">{}</text>\n", xml_escape(title));
-  for (std::size_t k = 0; k < panels.size(); ++k) s += loglog_panel(panels[k], xlabel, top + panel_h * double(k), xlo, xhi);
+  s += fmt::format("<text x=\"360\" y=\"22\" font-size=\"12\" text-anchor=\"middle\">{}</text>\n",
+                   xml_escape(title));
+  for (std::size_t k = 0; k < panels.size(); ++k)
+    s += loglog_panel(panels[k], xlabel, top + panel_h * double(k), xlo, xhi);
   return s + "</svg>\n";
 }
 

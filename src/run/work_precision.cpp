@@ -1,18 +1,18 @@
 // maggi-gen work-precision SCENE.yaml [-o DIR]
 #include "run/work_precision.hpp"
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
-#include <cstdio>
 #include <limits>
 #include <thread>
-
-#include <CLI/CLI.hpp>
-#include <fmt/format.h>
-#include <fmt/ranges.h>
 
 #include "driver/pipeline.hpp"
 #include "emit/emit.hpp"
@@ -127,7 +127,8 @@ Accuracy compare(const Problem& pb, const Trajectory<double>& tr, const Referenc
   }
   const auto E = energies(pb, tr);
   for (std::size_t k = 0; k < nt; ++k) a.energy_drift = std::max(a.energy_drift, std::abs(E[k] - ref.energy[k]));
-  if (nt > 0 && !(std::isfinite(E[0]) && std::isfinite(ref.energy[0])))  // a header without the energy kernels
+  if (nt > 0 &&
+      !(std::isfinite(E[0]) && std::isfinite(ref.energy[0])))  // a header without the energy kernels
     a.energy_drift = std::numeric_limits<double>::quiet_NaN();
   return a;
 }
@@ -192,7 +193,7 @@ std::vector<WorkPrecisionRow> sweep(const Scene& sc, const Problem& pb, const Re
       rs.baumgarte_alpha = sc.stabilization.alpha;
       WorkPrecisionRow row;
       row.variant = opt.variant;
-      row.line = opt.variant.empty()          ? std::string(name_of(m))
+      row.line = opt.variant.empty()      ? std::string(name_of(m))
                  : opt.variant_per_method ? opt.variant + " " + name_of(m)
                                           : opt.variant;
       row.method = m, row.rtol = rs.step > 0 ? 0 : rs.rtol, row.atol = rs.step > 0 ? 0 : rs.atol;
@@ -231,7 +232,8 @@ std::vector<WorkPrecisionRow> sweep(const Scene& sc, const Problem& pb, const Re
 
 namespace {
 
-template <class S> double rhs_call_seconds_in(const Problem& pb) {
+template <class S>
+double rhs_call_seconds_in(const Problem& pb) {
   const Kernels<S>& k = pb.model->kernels<S>();
   std::vector<S> p(pb.p.begin(), pb.p.end()), u(pb.u.begin(), pb.u.end()), x(pb.x0.begin(), pb.x0.end()),
       xdot(pb.x0.size());
@@ -284,32 +286,37 @@ std::vector<std::string> ordering_statements(const std::vector<WorkPrecisionRow>
                                              const std::vector<double>& levels) {
   std::vector<std::string> out;
   const auto range = [](const WorkPrecisionRow& r) {
-    return fmt::format("{:.3g} ms [{:.3g} .. {:.3g}]", r.wall_s * 1e3, r.wall_min_s * 1e3, r.wall_max_s * 1e3);
+    return fmt::format("{:.3g} ms [{:.3g} .. {:.3g}]", r.wall_s * 1e3, r.wall_min_s * 1e3,
+                       r.wall_max_s * 1e3);
   };
   for (double level : levels) {
     // the fastest setting of each line that reaches the level
     std::vector<const WorkPrecisionRow*> best;
     for (const auto& r : rows) {
       if (r.status != "ok" || r.max_at_floor || !(r.acc.max_error <= level)) continue;
-      auto it = std::find_if(best.begin(), best.end(), [&](const WorkPrecisionRow* b) { return b->line == r.line; });
+      auto it = std::find_if(best.begin(), best.end(),
+                             [&](const WorkPrecisionRow* b) { return b->line == r.line; });
       if (it == best.end())
         best.push_back(&r);
       else if (r.wall_s < (*it)->wall_s)
         *it = &r;
     }
-    std::stable_sort(best.begin(), best.end(),
-                     [](const WorkPrecisionRow* a, const WorkPrecisionRow* b) { return a->wall_s < b->wall_s; });
+    std::stable_sort(best.begin(), best.end(), [](const WorkPrecisionRow* a, const WorkPrecisionRow* b) {
+      return a->wall_s < b->wall_s;
+    });
     for (std::size_t i = 0; i + 1 < best.size(); ++i) {
       const WorkPrecisionRow &a = *best[i], &b = *best[i + 1];
       if (a.wall_max_s < b.wall_min_s)
-        out.push_back(fmt::format("at max error <= {:.0e}: {} is faster than {} ({} vs {})", level, a.line, b.line,
-                                  range(a), range(b)));
+        out.push_back(fmt::format("at max error <= {:.0e}: {} is faster than {} ({} vs {})", level, a.line,
+                                  b.line, range(a), range(b)));
       else
-        out.push_back(fmt::format("at max error <= {:.0e}: {} and {} are not ordered: their repeats overlap ({} vs {})",
-                                  level, a.line, b.line, range(a), range(b)));
+        out.push_back(
+            fmt::format("at max error <= {:.0e}: {} and {} are not ordered: their repeats overlap ({} vs {})",
+                        level, a.line, b.line, range(a), range(b)));
     }
     if (best.size() == 1)
-      out.push_back(fmt::format("at max error <= {:.0e}: only {} reaches it ({})", level, best[0]->line, range(*best[0])));
+      out.push_back(fmt::format("at max error <= {:.0e}: only {} reaches it ({})", level, best[0]->line,
+                                range(*best[0])));
   }
   return out;
 }
@@ -320,7 +327,7 @@ namespace {
 // sweep changes, and the rows measured.
 struct Variant {
   std::string name;
-  std::size_t session = 0;  // index into the sessions
+  std::size_t session = 0;    // index into the sessions
   std::size_t reference = 0;  // index into the references
   SweepOptions opt;
   double rhs_s = 0;
@@ -370,9 +377,10 @@ int work_precision_main(int argc, char** argv) {
   app.add_option("-o,--output", out_dir, "write DIR/work-precision.csv and DIR/work-precision.svg");
   app.add_option("--repeats", repeats, "timing repeats per setting (median; default: the scene's, else 5)");
   app.add_option("--methods", methods_text, "comma-separated subset: rk4,dopri5,rkf78,bulirsch_stoer,rosenbrock4,cvode_adams,cvode_bdf");
-  app.add_option("--measure", measure_text,
-                 "the SVG's panels, comma-separated: max_error,final_error,energy_drift,residual,reaction_error "
-                 "(default: every measure the model has)");
+  app.add_option(
+      "--measure", measure_text,
+      "the SVG's panels, comma-separated: max_error,final_error,energy_drift,residual,reaction_error "
+      "(default: every measure the model has)");
   app.add_option("--compare", compare,
                  "formulations (maggi vs null_space), stabilization (none, baumgarte, projection), precision "
                  "(double vs long double) or specialization (the scene's header vs the full model): one line "
@@ -431,7 +439,8 @@ int work_precision_main(int argc, char** argv) {
   const Scene& sc = sessions[0].scene;
   const Problem& pb = sessions[0].problem;
 
-  std::vector<Method> methods = compare.empty() ? sc.work_precision.methods : std::vector<Method>{sc.integrator.method};
+  std::vector<Method> methods =
+      compare.empty() ? sc.work_precision.methods : std::vector<Method>{sc.integrator.method};
   if (!methods_text.empty()) {
     methods.clear();
     for (const auto& name : split_list(methods_text)) {
@@ -461,11 +470,13 @@ int work_precision_main(int argc, char** argv) {
       }
     } catch (const IntegrationError& e) {
       std::cerr << sc.path << ": error: the reference run failed: " << e.what() << "\n"
-                << "  hint: set work_precision: {reference: {method: rosenbrock4, rtol: 1e-16, atol: 1e-16}} for stiff scenes\n";
+                << "  hint: set work_precision: {reference: {method: rosenbrock4, rtol: 1e-16, atol: 1e-16}} "
+                   "for stiff scenes\n";
       return kIntegrationFailed;
     }
     if (ref.kind.empty()) {
-      std::cerr << format(Diagnostic{Severity::error, sc.analytic_at, "the closed form does not apply: " + why,
+      std::cerr << format(Diagnostic{Severity::error, sc.analytic_at,
+                                     "the closed form does not apply: " + why,
                                      "drop analytic: to use a long-double reference run"})
                 << "\n";
       return kBadInput;
@@ -476,8 +487,9 @@ int work_precision_main(int argc, char** argv) {
   if (!reference_out.empty()) {
     const Reference& ref = refs[0];
     const auto& names = sessions[compare == "specialization" ? 1 : 0].problem.model->state_names;
-    std::string text = fmt::format("# maggi-gen work-precision {} reference: {}; check: {} (differs by {:.2e})\nt",
-                                   sc.path, ref.kind, ref.check_kind, ref.error_max);
+    std::string text =
+        fmt::format("# maggi-gen work-precision {} reference: {}; check: {} (differs by {:.2e})\nt", sc.path,
+                    ref.kind, ref.check_kind, ref.error_max);
     for (const auto& n : names) text += "," + n;
     text += "\n";
     const std::size_t n = std::size_t(ref.n_state);
@@ -488,7 +500,8 @@ int work_precision_main(int argc, char** argv) {
     }
     std::string error;
     if (!maggi::write_atomically(reference_out, text, error)) {
-      std::cerr << "error: " << error << "\n  hint: check that the folder of " << reference_out << " exists and is writable\n";
+      std::cerr << "error: " << error << "\n  hint: check that the folder of " << reference_out
+                << " exists and is writable\n";
       return kBadInput;
     }
     fmt::print("wrote the reference to {}\n", reference_out);
@@ -521,15 +534,16 @@ int work_precision_main(int argc, char** argv) {
     add("long double", 0, 0)->opt.long_double = true;
   }
 
-  fmt::print("work-precision {} (model {}, {} outputs, t = {:g} .. {:g}){}\n", sc.path, pb.model->name, pb.times.size(),
-             pb.t0(), pb.t_end(), compare.empty() ? "" : ", --compare " + compare);
+  fmt::print("work-precision {} (model {}, {} outputs, t = {:g} .. {:g}){}\n", sc.path, pb.model->name,
+             pb.times.size(), pb.t0(), pb.t_end(), compare.empty() ? "" : ", --compare " + compare);
   for (std::size_t i = 0; i < sessions.size(); ++i) {
     const Session& se = sessions[i];
     const std::string tag = session_names[i].empty() ? "" : " (" + session_names[i] + ")";
-    fmt::print("  model{}  {} {} ({:.2f} s; {})\n", tag, se.build.cache_hit ? "cached" : "compiled", se.build.directory,
-               se.build.seconds, se.build_options.command_line());
+    fmt::print("  model{}  {} {} ({:.2f} s; {})\n", tag, se.build.cache_hit ? "cached" : "compiled",
+               se.build.directory, se.build.seconds, se.build_options.command_line());
     fmt::print("  backend{}  {}: {}\n", tag, se.backend, se.backend_reason);
-    if (!se.formulation_choice.empty() && !compare.empty()) fmt::print("  formulation{}  {}\n", tag, se.formulation_choice);
+    if (!se.formulation_choice.empty() && !compare.empty())
+      fmt::print("  formulation{}  {}\n", tag, se.formulation_choice);
   }
   fmt::print("  jacobian   {} (rosenbrock4, cvode_adams, cvode_bdf)\n", pb.model->jacobian_kind);
   for (std::size_t i = 0; i < refs.size(); ++i) {
@@ -537,27 +551,34 @@ int work_precision_main(int argc, char** argv) {
     const std::string tag = refs.size() > 1 ? " (" + session_names[i] + ")" : "";
     fmt::print("  reference{}  {} ({:.3f} s{})\n", tag, ref.kind, ref.wall_s,
                ref.stats.steps ? fmt::format(", {} steps", ref.stats.steps) : "");
-    fmt::print("  check      {}: differs from the reference by {:.2e} (max over the grid), {:.2e} (t_end),\n"
-               "             {:.2e} (energy), {:.2e} (reactions); errors below {:g}x that are at the reference floor\n",
-               ref.check_kind, ref.error_max, ref.error_final, ref.error_energy, ref.error_reaction, kFloorFactor);
+    fmt::print(
+        "  check      {}: differs from the reference by {:.2e} (max over the grid), {:.2e} (t_end),\n"
+        "             {:.2e} (energy), {:.2e} (reactions); errors below {:g}x that are at the reference "
+        "floor\n",
+        ref.check_kind, ref.error_max, ref.error_final, ref.error_energy, ref.error_reaction, kFloorFactor);
   }
   if (compare == "formulations")
-    fmt::print("  note       the state errors are in each formulation's own state (speeds vs q'), each against its own\n"
-               "             reference; energy, residuals and reactions are the same quantities in both\n");
+    fmt::print(
+        "  note       the state errors are in each formulation's own state (speeds vs q'), each against its "
+        "own\n"
+        "             reference; energy, residuals and reactions are the same quantities in both\n");
   fmt::print("  steps      free: no method's step is cut at the outputs; rkf78 and fixed steps reach them by\n"
              "             Hermite interpolation of the method's order (src/run/detail/hermite.hpp)\n");
   for (auto& v : variants) {
     v.rhs_s = rhs_call_seconds(sessions[v.session].problem, v.opt.long_double);
-    fmt::print("  rhs call{}  {:.3g} us (median of 5 batches at x0): rhs x that is the equations' share of a run\n",
-               v.name.empty() ? "" : " (" + v.name + ")", v.rhs_s * 1e6);
+    fmt::print(
+        "  rhs call{}  {:.3g} us (median of 5 batches at x0): rhs x that is the equations' share of a run\n",
+        v.name.empty() ? "" : " (" + v.name + ")", v.rhs_s * 1e6);
   }
-  fmt::print("  error = max |x - x_ref| over the grid and all states; wall = median of {} runs, [min .. max] their spread\n\n",
-             variants[0].opt.repeats);
+  fmt::print(
+      "  error = max |x - x_ref| over the grid and all states; wall = median of {} runs, [min .. max] their "
+      "spread\n\n",
+      variants[0].opt.repeats);
   std::vector<WorkPrecisionRow> all;
   for (auto& v : variants) {
     if (!v.name.empty()) fmt::print("{}:\n", v.name);
-    fmt::print("{:<12} {:<11} {:>10} {:>10} {:>10} {:>9} {:>7} {:>8} {:>9} {:>9}  {}\n", "method", "setting", "max_err",
-               "final_err", "wall_ms", "rhs", "jac", "steps", "residual", "energy", "status");
+    fmt::print("{:<12} {:<11} {:>10} {:>10} {:>10} {:>9} {:>7} {:>8} {:>9} {:>9}  {}\n", "method", "setting",
+               "max_err", "final_err", "wall_ms", "rhs", "jac", "steps", "residual", "energy", "status");
     const Session& se = sessions[v.session];
     v.rows = sweep(se.scene, se.problem, refs[v.reference], v.opt);
     all.insert(all.end(), v.rows.begin(), v.rows.end());
@@ -573,13 +594,16 @@ int work_precision_main(int argc, char** argv) {
     for (const auto& l : lines) {
       double best = -1;
       for (const auto& r : all)
-        if (r.line == l && r.status == "ok" && !r.max_at_floor && r.acc.max_error <= level && (best < 0 || r.wall_s < best))
+        if (r.line == l && r.status == "ok" && !r.max_at_floor && r.acc.max_error <= level &&
+            (best < 0 || r.wall_s < best))
           best = r.wall_s;
       text += fmt::format("  {} {}", l, best < 0 ? std::string("-") : fmt::format("{:.3f}", best * 1e3));
     }
     fmt::print("  {:.0e}:{}\n", level, text);
   }
-  fmt::print("\nwhat the spread of the repeats allows (fastest first; \"faster\" only where the ranges do not overlap):\n");
+  fmt::print(
+      "\nwhat the spread of the repeats allows (fastest first; \"faster\" only where the ranges do not "
+      "overlap):\n");
   for (const auto& s : ordering_statements(all, levels)) fmt::print("  {}\n", s);
 
   if (!out_dir.empty()) {
@@ -594,27 +618,32 @@ int work_precision_main(int argc, char** argv) {
     }
     std::string ref_text;
     for (std::size_t i = 0; i < refs.size(); ++i)
-      ref_text += fmt::format("{}reference{}: {}; check: {}", i ? "; " : "",
-                              refs.size() > 1 ? " (" + session_names[i] + ")" : "", refs[i].kind, refs[i].check_kind);
-    std::string out = fmt::format("# maggi-gen work-precision {}{}; repeats {}; load average {:.2f} {:.2f} {:.2f} "
-                                  "(1, 5, 15 min) on {} cores; {}\n",
-                                  sc.path, compare.empty() ? "" : " --compare " + compare, variants[0].opt.repeats,
-                                  load[0], load[1], load[2], std::thread::hardware_concurrency(), ref_text);
+      ref_text +=
+          fmt::format("{}reference{}: {}; check: {}", i ? "; " : "",
+                      refs.size() > 1 ? " (" + session_names[i] + ")" : "", refs[i].kind, refs[i].check_kind);
+    std::string out = fmt::format(
+        "# maggi-gen work-precision {}{}; repeats {}; load average {:.2f} {:.2f} {:.2f} "
+        "(1, 5, 15 min) on {} cores; {}\n",
+        sc.path, compare.empty() ? "" : " --compare " + compare, variants[0].opt.repeats, load[0], load[1],
+        load[2], std::thread::hardware_concurrency(), ref_text);
     out +=
         "method,rtol,atol,step,max_error,final_error,wall_s,rhs_evals,jacobian_evals,steps,rejected,"
-        "residual,energy_drift,status,max_at_floor,final_at_floor,ref_error_max,ref_error_final,wall_min_s,wall_max_s,"
+        "residual,energy_drift,status,max_at_floor,final_at_floor,ref_error_max,ref_error_final,wall_min_s,"
+        "wall_max_s,"
         "rhs_cost_s,reaction_error,ref_error_energy,ref_error_reaction,variant\n";
     for (const auto& v : variants) {
       const Reference& ref = refs[v.reference];
       for (const auto& r : v.rows)
         out += fmt::format(
-            "{},{:g},{:g},{:.17g},{:.6e},{:.6e},{:.6e},{},{},{},{},{:.3e},{:.3e},{},{},{},{:.3e},{:.3e},{:.6e},{:.6e},"
+            "{},{:g},{:g},{:.17g},{:.6e},{:.6e},{:.6e},{},{},{},{},{:.3e},{:.3e},{},{},{},{:.3e},{:.3e},{:."
+            "6e},{:.6e},"
             "{:.6e},{:.3e},{:.3e},{:.3e},{}\n",
-            name_of(r.method), r.rtol, r.atol, r.step, r.acc.max_error, r.acc.final_error, r.wall_s, r.stats.rhs_evals,
-            r.stats.jacobian_evals, r.stats.steps, r.stats.rejected, r.acc.residual, r.acc.energy_drift,
-            r.status == "ok" ? "ok" : "failed", int(r.max_at_floor), int(r.final_at_floor), ref.error_max,
-            ref.error_final, r.wall_min_s, r.wall_max_s, double(r.stats.rhs_evals) * v.rhs_s, r.acc.reaction_error,
-            ref.error_energy, ref.error_reaction, r.variant);
+            name_of(r.method), r.rtol, r.atol, r.step, r.acc.max_error, r.acc.final_error, r.wall_s,
+            r.stats.rhs_evals, r.stats.jacobian_evals, r.stats.steps, r.stats.rejected, r.acc.residual,
+            r.acc.energy_drift, r.status == "ok" ? "ok" : "failed", int(r.max_at_floor),
+            int(r.final_at_floor), ref.error_max, ref.error_final, r.wall_min_s, r.wall_max_s,
+            double(r.stats.rhs_evals) * v.rhs_s, r.acc.reaction_error, ref.error_energy, ref.error_reaction,
+            r.variant);
     }
     // the panels: the measures asked for, else every one some row has a value for
     if (measures.empty())
@@ -638,7 +667,8 @@ int work_precision_main(int argc, char** argv) {
           for (const auto& r : v.rows) {
             if (r.line != l || r.status != "ok") continue;
             const double y = measure_of(r.acc, m);
-            s.x.push_back(r.wall_s), s.y.push_back(y), s.x_lo.push_back(r.wall_min_s), s.x_hi.push_back(r.wall_max_s);
+            s.x.push_back(r.wall_s), s.y.push_back(y), s.x_lo.push_back(r.wall_min_s),
+                s.x_hi.push_back(r.wall_max_s);
             // the limit: rhs evaluations x the measured cost of one, dashed in the line's colour
             limit.x.push_back(double(r.stats.rhs_evals) * v.rhs_s), limit.y.push_back(y);
           }
@@ -651,8 +681,8 @@ int work_precision_main(int argc, char** argv) {
                                           compare.empty() ? "" : ", --compare " + compare);
     // both files or neither
     std::string error;
-    if (!maggi::write_all_atomically({{csv, out}, {svg, loglog_panels_svg(panels, title, "wall time per run (s)")}},
-                                     error)) {
+    if (!maggi::write_all_atomically(
+            {{csv, out}, {svg, loglog_panels_svg(panels, title, "wall time per run (s)")}}, error)) {
       std::cerr << "error: " << error << "\n  hint: check that " << out_dir
                 << " is a writable folder; nothing was written\n";
       return kBadInput;

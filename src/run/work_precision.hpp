@@ -84,7 +84,8 @@ double time_to_reach(const std::vector<WorkPrecisionRow>& rows, Method m, double
 // The error measures of a row (issue 18 item 4), by their CSV column names: max_error (over the
 // grid), final_error (at t_end), energy_drift (max |E - E_ref|), residual (max |constraint
 // residual|), reaction_error (max |lambda - lambda_ref|). NaN where the header lacks the kernel.
-inline constexpr const char* kMeasures[] = {"max_error", "final_error", "energy_drift", "residual", "reaction_error"};
+inline constexpr const char* kMeasures[] = {"max_error", "final_error", "energy_drift", "residual",
+                                            "reaction_error"};
 double measure_of(const Accuracy& a, const std::string& name);
 bool is_measure(const std::string& name);
 

@@ -4,7 +4,6 @@
 // (--backend interpreted: no compiler), so each run takes well under a second; timings are not
 // checked, only what is written.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -93,9 +92,10 @@ TEST_CASE("work-precision: the order of two lines is stated only where their rep
   // A's range 0.9 .. 1.1 ms lies below B's 1.8 .. 2.2 ms: ordered. C's 1.0 .. 1.3 ms overlaps A's:
   // not ordered, though its median is slower. D reaches only 1e-6; E's best point is at the
   // reference floor, which is not accuracy, and is left out.
-  std::vector<WorkPrecisionRow> rows{timed("A", 1e-9, 1.0e-3, 0.9e-3, 1.1e-3), timed("B", 1e-9, 2.0e-3, 1.8e-3, 2.2e-3),
-                                     timed("C", 1e-9, 1.05e-3, 1.0e-3, 1.3e-3), timed("D", 1e-6, 0.1e-3, 0.09e-3, 0.11e-3),
-                                     timed("E", 1e-14, 0.05e-3, 0.04e-3, 0.06e-3)};
+  std::vector<WorkPrecisionRow> rows{
+      timed("A", 1e-9, 1.0e-3, 0.9e-3, 1.1e-3), timed("B", 1e-9, 2.0e-3, 1.8e-3, 2.2e-3),
+      timed("C", 1e-9, 1.05e-3, 1.0e-3, 1.3e-3), timed("D", 1e-6, 0.1e-3, 0.09e-3, 0.11e-3),
+      timed("E", 1e-14, 0.05e-3, 0.04e-3, 0.06e-3)};
   rows.back().max_at_floor = true;
   const auto s = ordering_statements(rows, {1e-4, 1e-8});
   std::string all;
@@ -103,7 +103,8 @@ TEST_CASE("work-precision: the order of two lines is stated only where their rep
   INFO(all);
   // at 1e-4: D, A, C, B (fastest median first): D < A ordered, A ~ C not, C vs B: 1.3 < 1.8 ordered
   CHECK(all.find("at max error <= 1e-04: D is faster than A") != std::string::npos);
-  CHECK(all.find("at max error <= 1e-04: A and C are not ordered: their repeats overlap") != std::string::npos);
+  CHECK(all.find("at max error <= 1e-04: A and C are not ordered: their repeats overlap") !=
+        std::string::npos);
   CHECK(all.find("at max error <= 1e-04: C is faster than B") != std::string::npos);
   // at 1e-8 D does not reach the level, E is at the floor
   CHECK(all.find("at max error <= 1e-08: A and C are not ordered") != std::string::npos);
@@ -140,8 +141,8 @@ TEST_CASE("work-precision: the repeats' spread in the CSV and as bars, one SVG p
   const std::string svg = text_of(dir / "work-precision.svg");
   // the default: a panel for each measure, titled, on one x axis
   CHECK(count(svg, "class=\"panel-title\"") == 5);
-  for (const char* title : {">max error over the grid", ">error at t_end", ">energy error", ">constraint residual",
-                            ">reaction error"})
+  for (const char* title : {">max error over the grid", ">error at t_end", ">energy error",
+                            ">constraint residual", ">reaction error"})
     CHECK(svg.find(title) != std::string::npos);
   // per panel: one bar per point (2) and the dashed rhs-only limit (1)
   CHECK(count(svg, "class=\"spread\"") == 5 * 2);
@@ -156,11 +157,13 @@ TEST_CASE("work-precision: the repeats' spread in the CSV and as bars, one SVG p
   CHECK(svg2.find(">error at t_end") != std::string::npos);
   CHECK(svg2.find(">constraint residual") != std::string::npos);
   CHECK(svg2.find(">max error over the grid") == std::string::npos);
-  CHECK(run({"work-precision", source_path("tests/run/fixtures/wp_pendulum_short.yaml"), "--measure", "speed"}) == 2);
+  CHECK(run({"work-precision", source_path("tests/run/fixtures/wp_pendulum_short.yaml"), "--measure",
+             "speed"}) == 2);
 }
 
-TEST_CASE("work-precision --compare stabilization: one line per drift control, projection holds the constraint",
-          "[work_precision]") {
+TEST_CASE(
+    "work-precision --compare stabilization: one line per drift control, projection holds the constraint",
+    "[work_precision]") {
   const fs::path dir = out_dir("wp-stabilization");
   REQUIRE(run({"work-precision", source_path("tests/run/fixtures/wp_pendulum_short.yaml"), "-o", dir.string(),
                "--backend", "interpreted", "--repeats", "1", "--compare", "stabilization"}) == 0);
@@ -174,13 +177,16 @@ TEST_CASE("work-precision --compare stabilization: one line per drift control, p
   REQUIRE(residual.count("projection"));
   // at rtol 1e-4 the unstabilized run leaves |x^2 + y^2 - l^2| well above rounding; the projection
   // (Gauss-Newton to rounding level, src/run/stabilization.hpp) brings it within 1e-12
-  INFO("residuals at rtol 1e-4: none " << residual["none"][0] << ", projection " << residual["projection"][0]);
+  INFO("residuals at rtol 1e-4: none " << residual["none"][0] << ", projection "
+                                       << residual["projection"][0]);
   CHECK(residual["none"][0] > 1e-8);
   CHECK(residual["projection"][0] < 1e-12);
   const std::string svg = text_of(dir / "work-precision.svg");
-  for (const char* name : {">none<", ">baumgarte<", ">projection<"}) CHECK(count(svg, name) == 5);  // a legend row per panel
+  for (const char* name : {">none<", ">baumgarte<", ">projection<"})
+    CHECK(count(svg, name) == 5);  // a legend row per panel
   CHECK(svg.find("--compare stabilization") != std::string::npos);
-  CHECK(run({"work-precision", source_path("tests/run/fixtures/wp_pendulum_short.yaml"), "--compare", "speed"}) == 2);
+  CHECK(run({"work-precision", source_path("tests/run/fixtures/wp_pendulum_short.yaml"), "--compare",
+             "speed"}) == 2);
 }
 
 TEST_CASE("work-precision --compare precision and formulations: a line per variant", "[work_precision]") {
@@ -204,7 +210,8 @@ TEST_CASE("work-precision --compare precision and formulations: a line per varia
   for (const auto& r : rows) variants.insert(r.at("variant"));
   CHECK(variants == std::set<std::string>{"maggi", "null_space"});
   // each formulation against its own reference: both references are printed in the header
-  const std::string head = text_of(f / "work-precision.csv").substr(0, text_of(f / "work-precision.csv").find('\n'));
+  const std::string head =
+      text_of(f / "work-precision.csv").substr(0, text_of(f / "work-precision.csv").find('\n'));
   CHECK(head.find("reference (maggi): ") != std::string::npos);
   CHECK(head.find("reference (null_space): ") != std::string::npos);
   // the null space integrates q'' and lets the velocity constraint drift; the maggi layout holds
@@ -215,10 +222,12 @@ TEST_CASE("work-precision --compare precision and formulations: a line per varia
   CHECK(svg.find(">null_space<") != std::string::npos);
 }
 
-TEST_CASE("work-precision --compare specialization: the scene's header beside the full model", "[work_precision]") {
+TEST_CASE("work-precision --compare specialization: the scene's header beside the full model",
+          "[work_precision]") {
   const fs::path dir = out_dir("wp-specialization");
-  REQUIRE(run({"work-precision", source_path("tests/run/fixtures/wp_diff_drive_short.yaml"), "-o", dir.string(),
-               "--backend", "interpreted", "--repeats", "1", "--compare", "specialization"}) == 0);
+  REQUIRE(run({"work-precision", source_path("tests/run/fixtures/wp_diff_drive_short.yaml"), "-o",
+               dir.string(), "--backend", "interpreted", "--repeats", "1", "--compare", "specialization"}) ==
+          0);
   const auto rows = csv_rows(dir / "work-precision.csv");
   REQUIRE(rows.size() == 2 * 2);
   CHECK(rows[0].at("variant") == "specialized");
