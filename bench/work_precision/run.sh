@@ -6,8 +6,10 @@
 # shared/anchors/scipy/work_precision_sled.py on the same scene (free Chaplygin sleigh, closed-form
 # reference). stiff, sled_long: `"$maggi" work-precision models/scenes/SCENE.yaml --reference-out`
 # and bench/work_precision/scipy_scene.py against that same reference. Then prints the time to
-# reach a max error of 1e-4, 1e-8, 1e-12 per method and the ratios. Installs the Debian packages it needs when missing (idempotent). A benchmark: it prints
-# what it measured and never passes or fails on time.
+# reach a max error of 1e-4, 1e-8, 1e-12 per method and the ratios. maggi-gen runs --backend
+# compiled (waits for the compile on a cold cache): the timings are of the compiled object.
+# Installs the Debian packages it needs when missing (idempotent). A benchmark: it prints what it
+# measured and never passes or fails on time.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 
@@ -67,7 +69,7 @@ done
 
 mkdir -p "$outdir/maggi" "$outdir/scipy"
 echo "== maggi-gen work-precision (compile once, then integration only is timed)"
-"$maggi" work-precision models/scenes/sled_free.yaml -o "$outdir/maggi" --repeats "$repeats" \
+"$maggi" work-precision models/scenes/sled_free.yaml -o "$outdir/maggi" --repeats "$repeats" --backend compiled \
   | tee "$outdir/maggi/work-precision.txt"
 echo
 echo "== SciPy solve_ivp ($scipy_script)"
