@@ -9,6 +9,13 @@ add_library(maggi_core STATIC
   parse/parse_model.cpp
   parse/expr_parser.cpp
   parse/scene_request.cpp
+  parse/parse_frames.cpp
+  kinematics/frames.cpp
+  kinematics/joints.cpp
+  kinematics/points.cpp
+  kinematics/wheels.cpp
+  kinematics/closures.cpp
+  kinematics/resolve.cpp
   derive/calculus.cpp
   derive/euler_lagrange.cpp
   derive/assemble.cpp

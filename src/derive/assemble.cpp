@@ -68,6 +68,11 @@ BodyKinematics body_kinematics(const ModelSpec& spec, const Body& b) {
     k.R = elementary(2, b.heading.value);
     ex rate = total_derivative(spec, b.heading.value);
     k.omega = k.omega_b = {0, 0, rate};
+  } else if (b.kind == BodyKind::rigid && b.motion) {
+    // the axes of a frame (src/kinematics built R and omega together, as below)
+    k.R = b.motion->R;
+    k.omega = b.motion->omega;
+    k.omega_b = b.motion->omega_b;
   } else if (b.kind == BodyKind::rigid) {
     // Composition of elementary rotations, the angular velocity built up with them:
     //   about a body axis e:  R <- R R_e,  omega <- omega + R e a',   omega_b <- R_e^T omega_b + e a'

@@ -7,6 +7,7 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "diag/diagnostics.hpp"
@@ -94,6 +95,17 @@ struct Body {
   std::array<std::array<GiNaC::ex, 3>, 3> inertia{{{0, 0, 0}, {0, 0, 0}, {0, 0, 0}}};  // rigid (3 x 3, symmetric)
   SourceLoc inertia_loc;
   std::vector<ElementaryRotation> orientation;   // rigid: applied in order
+  // The vocabulary of src/kinematics (README "Frames, points, joints, wheels"): a rigid body may take
+  // its orientation from a frame (`frame:`), any body its mass centre from a point (`point:`), a rigid
+  // body its inertia in a named frame's axes (`inertia_frame:`). kinematics::resolve fills
+  // `position` and `motion` from them; assemble then uses `motion` instead of `orientation`.
+  std::string frame_name, point_name, inertia_frame_name;
+  SourceLoc frame_loc, point_loc, inertia_frame_loc;
+  struct Motion {
+    std::array<std::array<GiNaC::ex, 3>, 3> R;  // body axes -> space axes
+    std::array<GiNaC::ex, 3> omega, omega_b;    // angular velocity in space and in body axes
+  };
+  std::optional<Motion> motion;
 };
 
 // A force vector applied at a point: Q_i += F . d v_P / d q'_i (the partial velocities).
@@ -105,6 +117,10 @@ struct PointForce {
   VectorField offset;      // body axes (zero: the mass centre)
   VectorField force;
   bool body_frame = false;  // force components in body axes
+  // `point: NAME`, `frame: NAME` (a point or frame of `points:`/`frames:`): kinematics::resolve
+  // turns them into `point` and space-axis components of `force`
+  std::string point_name, frame_name;
+  SourceLoc point_name_loc, frame_name_loc;
 };
 
 // A torque on a body: Q_i += M . d omega / d q'_i.
@@ -113,6 +129,8 @@ struct BodyTorque {
   int body = -1;
   VectorField torque;
   bool body_frame = false;
+  std::string frame_name;  // `frame: NAME`: components in a named frame (resolved to space axes)
+  SourceLoc frame_name_loc;
 };
 
 // f(q,t) = 0; used in velocity form sum_i df/dq_i q_i' + df/dt (the original kept for drift control).
@@ -128,8 +146,87 @@ struct RollingConstraint {
   int body = -1;
   int on = -1;
   VectorField contact;                // the contact point (space axes), in q and t
+  std::string contact_name;           // `contact: NAME`, a point (kinematics::resolve fills `contact`)
   std::vector<VectorField> directions;
   std::vector<std::string> names;     // one per direction (may be empty)
+};
+
+// ---- Frames, points, joints, wheels (read by src/parse/parse_frames.cpp, resolved by src/kinematics)
+// Names of frames and points are their own namespaces; `N` (the space axes) and `O` (the fixed origin)
+// are predefined. Semantics as SymPy's mechanics: a frame's rotation is given relative to its parent
+// (ReferenceFrame.orient), a point at an offset from another point (Point.locatenew).
+
+// One rotation relative to the parent, applied in order. A new kind (e.g. a quaternion, issue #16
+// item 4) is a new alternative here and a case in src/kinematics/frames.cpp's rotation_of.
+struct ElementaryFrameRotation {  // `{own_z: psi}` (about the frame's current axis) or `{parent_z: psi}`
+  int axis = 0;
+  bool own_axis = true;
+  ExprField angle;
+};
+struct AxisAngleRotation {  // `{axis: [ax, ay, az], angle: th}`: axis in the parent's components, constant
+  VectorField axis;
+  ExprField angle;
+};
+struct DcmRotation {  // `{dcm: [[..], [..], [..]]}`: columns are the frame's axes in the parent's components
+  std::array<std::array<ExprField, 3>, 3> dcm;
+};
+using FrameRotation = std::variant<ElementaryFrameRotation, AxisAngleRotation, DcmRotation>;
+
+struct FrameSpec {
+  std::string name;
+  SourceLoc loc;
+  std::string parent = "N";  // `parent:` (default N)
+  SourceLoc parent_loc;
+  std::string origin;        // `origin:` a point (empty: the parent's origin)
+  SourceLoc origin_loc;
+  std::vector<FrameRotation> rotations;
+  std::vector<SourceLoc> rotation_locs;
+};
+
+struct PointSpec {
+  std::string name;
+  SourceLoc loc;
+  std::string from;   // `from:` a point (empty: the origin of `frame`, or O)
+  SourceLoc from_loc;
+  std::string frame;  // `frame:` the axes `at` is given in (empty: N)
+  SourceLoc frame_loc;
+  VectorField at;     // `at: [a, b, c]`, in q and t
+};
+
+// A joint makes its child frame: revolute = the parent turned about `axis` by `angle` (an own-axis
+// rotation), prismatic = the parent's axes moved along `axis` by `distance`; origin at `at`.
+struct JointSpec {
+  std::string name;
+  SourceLoc loc;
+  enum class Kind { revolute, prismatic } kind = Kind::revolute;
+  std::string parent = "N", child, at;  // at: a point (empty: the parent's origin)
+  SourceLoc parent_loc, child_loc, at_loc;
+  int axis = 2;         // x, y, z of the parent (the same in the child for a revolute joint)
+  SourceLoc axis_loc;
+  ExprField coordinate;  // the joint angle or distance, in q and t
+};
+
+// A wheel rolling on the ground z = 0: `body` rolls, its centre at `centre`, its axle the `axle`
+// axis of a frame. thin disk (`radius`) or torus (`radius` to the tube's centre line, `tube`).
+struct WheelSpec {
+  std::string name;
+  SourceLoc loc;
+  std::string body, centre, axle_frame;
+  SourceLoc body_loc, centre_loc, axle_loc;
+  int axle_axis = 1;
+  ExprField radius, tube;  // tube 0: a thin disk
+  enum class NoSlip { full, lateral } no_slip = NoSlip::full;  // lateral: knife edge (one row)
+  // full no-slip along N's x and y (rows NAME_x, NAME_y) or along the wheel's rolling and lateral
+  // directions (NAME_roll, NAME_slip): the same constraint, the reactions in other axes
+  enum class Rows { ground, wheel } rows = Rows::ground;
+};
+
+// A loop closed at two points: P - Q = 0 (its identically-zero components dropped).
+struct ClosureSpec {
+  std::string name;  // rows name_x, name_y, name_z
+  SourceLoc loc;
+  std::array<std::string, 2> points;
+  std::array<SourceLoc, 2> point_locs;
 };
 
 // A named group of impressed forces and potentials (`effects:` in the model file), each a
@@ -182,6 +279,13 @@ struct ModelSpec {
   std::vector<Constraint> constraints;        // velocity form as written
   std::vector<HolonomicConstraint> holonomic_constraints;
   std::vector<RollingConstraint> rolling;
+  // The vocabulary as written; kinematics::resolve (called by the parser) has already turned it into
+  // bodies' motion and positions, forces' points and components, holonomic_constraints and rolling.
+  std::vector<FrameSpec> frames;
+  std::vector<PointSpec> points;
+  std::vector<JointSpec> joints;
+  std::vector<WheelSpec> wheels;
+  std::vector<ClosureSpec> closures;
   std::vector<ExprField> generalized_forces;  // one per coordinate (0 where the file gives none)
   Completion completion = Completion::quasi_velocities;
   std::vector<QuasiVelocity> quasi_velocities;  // Completion::quasi_velocities

@@ -8,7 +8,9 @@
 #include <set>
 #include <sstream>
 
+#include "kinematics/kinematics.hpp"
 #include "parse/detail/expr_parser.hpp"
+#include "parse/detail/parse_frames.hpp"
 #include "parse/limits.hpp"
 #include "parse/parse.hpp"
 
@@ -22,11 +24,12 @@ const std::set<std::string> kTopKeys = {"name",   "description",        "coordin
                                         "inputs", "kinetic_energy",     "constraints",      "generalized_forces",
                                         "quasi_velocities", "dependent", "bodies", "potential_energy",
                                         "forces", "torques", "holonomic_constraints", "rolling", "formulation",
-                                        "dissipation", "effects"};
+                                        "dissipation", "effects", "frames", "points", "joints", "wheels",
+                                        "closures"};
 const char* kTopKeysHint =
     "allowed keys: name, coordinates, parameters, inputs, kinetic_energy, bodies, potential_energy, dissipation, "
     "forces, torques, effects, constraints, holonomic_constraints, rolling, generalized_forces, quasi_velocities, "
-    "dependent, formulation";
+    "dependent, formulation, frames, points, joints, wheels, closures";
 const char* kEffectHint =
     "an effect has any of description, generalized_forces ({coordinate: Q}), forces, torques (as at the top "
     "level), potential_energy V(q,t) and dissipation D(q,q',t)";
@@ -233,6 +236,21 @@ class ModelParser {
     if (keys.count("forces")) forces(keys["forces"], s, s.forces);
     if (keys.count("torques")) torques(keys["torques"], s, s.torques);
     if (keys.count("holonomic_constraints")) holonomic(keys["holonomic_constraints"], s);
+    {
+      // the vocabulary of src/kinematics: read here, resolved below (before the scene specializes)
+      detail::YamlReader r{
+          d_,
+          [this](const YAML::Node& n) { return loc(n); },
+          [this](const YAML::Node& n, const char* what) { return expression(n, what, kNoVelocity); },
+          [this](const YAML::Node& n, const char* what) { return vector(n, what); },
+          [this](const std::string& n, const SourceLoc& l, const std::string& w) { return check_identifier(n, l, w); },
+          [this](const std::string& n, const SourceLoc& l, const std::string& w) { return declare(n, l, w); }};
+      if (keys.count("frames")) detail::read_frames(keys["frames"], r, s);
+      if (keys.count("points")) detail::read_points(keys["points"], r, s);
+      if (keys.count("joints")) detail::read_joints(keys["joints"], r, s);
+      if (keys.count("wheels")) detail::read_wheels(keys["wheels"], r, s);
+      if (keys.count("closures")) detail::read_closures(keys["closures"], r, s);
+    }
     if (keys.count("rolling")) rolling(keys["rolling"], s);
     if (keys.count("constraints")) {
       const auto& cs = keys["constraints"];
@@ -307,7 +325,7 @@ class ModelParser {
           s.dependent_locs.push_back(loc(item));
         }
       }
-    } else if (s.m() > 0 && s.formulation != Formulation::null_space) {
+    } else if ((s.m() > 0 || !s.wheels.empty() || !s.closures.empty()) && s.formulation != Formulation::null_space) {
       d_.error({path_, 1, 1}, "the model has constraints but neither quasi_velocities nor dependent",
                "add `quasi_velocities:` with n - m completing rows (Eq. 19) or `dependent: [...]` (Eq. 36), "
                "or `formulation: null_space`, which needs no completion");
@@ -320,6 +338,8 @@ class ModelParser {
       s.completion = Completion::none;
     }
     if (d_.has_errors()) return std::nullopt;
+    // frames, points, joints, wheels and closures into bodies' kinematics, rows and forces
+    if (!kinematics::resolve(s, d_)) return std::nullopt;
     specialize(s);
     if (d_.has_errors()) return std::nullopt;
     return s;
@@ -462,12 +482,17 @@ class ModelParser {
     return v;
   }
 
-  // `frame: space` (default) or `frame: body`.
-  bool frame(const YAML::Node& n) {
-    if (n.IsScalar() && n.Scalar() == "body") return true;
-    if (n.IsScalar() && n.Scalar() == "space") return false;
-    d_.error(loc(n), "frame must be `space` or `body`", "vector components are in the space axes unless `frame: body`");
-    return false;
+  // `frame: space` (default), `frame: body` or `frame: NAME` (a frame of `frames:`, resolved later).
+  void frame(const YAML::Node& n, bool& body, std::string& name, SourceLoc& name_loc) {
+    body = n.IsScalar() && n.Scalar() == "body";
+    if (n.IsScalar() && (body || n.Scalar() == "space")) return;
+    if (n.IsScalar() && !n.Scalar().empty()) {
+      name = n.Scalar();
+      name_loc = loc(n);
+      return;
+    }
+    d_.error(loc(n), "frame must be `space`, `body` or the name of a frame",
+             "vector components are in the space axes unless `frame: body` or `frame: F` (a frame of `frames:`)");
   }
 
   int body_index(const ModelSpec& s, const YAML::Node& n) {
@@ -512,12 +537,27 @@ class ModelParser {
         "and heading; rigid: inertia ([A, B, C] principal or a 3 x 3 list) and orientation";
     for (const auto& item : list) {
       std::map<std::string, YAML::Node> k;
-      if (!item_keys(item, {"name", "type", "mass", "position", "inertia", "heading", "orientation"}, "a body", hint, k))
+      if (!item_keys(item,
+                     {"name", "type", "mass", "position", "inertia", "heading", "orientation", "frame", "point",
+                      "mass_centre", "inertia_frame"},
+                     "a body", hint, k))
         continue;
       Body b;
       b.loc = loc(item);
-      if (!k.count("name") || !k.count("type") || !k.count("mass") || !k.count("position")) {
-        d_.error(b.loc, "a body needs name, type, mass and position", hint);
+      if (k.count("mass_centre")) {
+        if (k.count("point")) {
+          d_.error(item_locs_["mass_centre"], "give either `point` or `mass_centre` (the same), not both", hint);
+          continue;
+        }
+        k["point"] = k["mass_centre"];
+        item_locs_["point"] = item_locs_["mass_centre"];
+      }
+      const int placed = static_cast<int>(k.count("position")) + static_cast<int>(k.count("point"));
+      if (!k.count("name") || !k.count("type") || !k.count("mass") || placed != 1) {
+        d_.error(b.loc,
+                 placed == 2 ? "a body takes either `position` or `point` (its mass centre), not both"
+                             : "a body needs name, type, mass and position (or `point`, a named point)",
+                 hint);
         continue;
       }
       b.name = k["name"].Scalar();
@@ -531,7 +571,15 @@ class ModelParser {
         continue;
       }
       b.mass = expression(k["mass"], "mass", kNoVelocity);
-      b.position = vector(k["position"], "position");
+      if (k.count("position")) b.position = vector(k["position"], "position");
+      auto named = [&](const char* key, std::string& name, SourceLoc& l) {
+        if (!k.count(key)) return;
+        l = loc(k[key]);
+        if (scalar(k[key], key)) name = k[key].Scalar();
+      };
+      named("point", b.point_name, b.point_loc);
+      named("frame", b.frame_name, b.frame_loc);
+      named("inertia_frame", b.inertia_frame_name, b.inertia_frame_loc);
       auto forbid = [&](const char* key, const char* only) {
         if (k.count(key))
           d_.error(item_locs_[key], fmt::format("'{}' is only for {} bodies", key, only), hint);
@@ -541,6 +589,10 @@ class ModelParser {
         d_.error(b.loc, fmt::format("a {} body needs '{}'", type, key), hint);
         return false;
       };
+      if (b.kind != BodyKind::rigid) {
+        forbid("frame", "rigid");
+        forbid("inertia_frame", "rigid");
+      }
       if (b.kind == BodyKind::particle) {
         forbid("inertia", "planar and rigid");
         forbid("heading", "planar");
@@ -552,7 +604,10 @@ class ModelParser {
       } else {
         forbid("heading", "planar");
         if (require("inertia")) rigid_inertia(k["inertia"], b);
-        if (require("orientation")) orientation(k["orientation"], b);
+        if (k.count("orientation") && k.count("frame"))
+          d_.error(item_locs_["frame"], "a body takes either `orientation` or `frame`, not both", hint);
+        else if (!k.count("frame") && require("orientation"))
+          orientation(k["orientation"], b);
       }
       s.bodies.push_back(b);
     }
@@ -643,11 +698,16 @@ class ModelParser {
       if (k.count("body") && f.body < 0) continue;
       if (k.count("point")) {
         f.has_point = true;
-        f.point = vector(k["point"], "point");
+        if (k["point"].IsScalar()) {  // a named point
+          f.point_name = k["point"].Scalar();
+          f.point_name_loc = loc(k["point"]);
+        } else {
+          f.point = vector(k["point"], "point");
+        }
       }
       if (k.count("offset")) f.offset = vector(k["offset"], "offset");
       f.force = vector(k["force"], "force", nullptr);  // forces may depend on velocities (damping)
-      if (k.count("frame")) f.body_frame = frame(k["frame"]);
+      if (k.count("frame")) frame(k["frame"], f.body_frame, f.frame_name, f.frame_name_loc);
       bool oriented = f.body >= 0 && s.bodies[f.body].kind != BodyKind::particle;
       if ((f.body_frame || k.count("offset")) && !oriented) {
         d_.error(item_locs_[k.count("offset") ? "offset" : "frame"],
@@ -690,7 +750,7 @@ class ModelParser {
       } else {
         m.torque = vector(k["torque"], "torque", nullptr);
       }
-      if (k.count("frame")) m.body_frame = frame(k["frame"]);
+      if (k.count("frame")) frame(k["frame"], m.body_frame, m.frame_name, m.frame_name_loc);
       out.push_back(m);
     }
   }
@@ -740,7 +800,11 @@ class ModelParser {
       r.body = body_index(s, k["body"]);
       if (k.count("on")) r.on = body_index(s, k["on"]);
       if (r.body < 0 || (k.count("on") && r.on < 0)) continue;
-      r.contact = vector(k["contact"], "contact point");
+      if (k["contact"].IsScalar())
+        r.contact_name = k["contact"].Scalar();  // a named point (resolved later)
+      else
+        r.contact = vector(k["contact"], "contact point");
+      r.contact.loc = loc(k["contact"]);
       const auto& dirs = k["directions"];
       if (!dirs.IsSequence() || dirs.size() == 0) {
         d_.error(loc(dirs), "directions must be a list of vectors", hint);
