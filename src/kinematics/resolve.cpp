@@ -135,9 +135,13 @@ bool resolve_bodies(Context& ctx) {
         ok = false;
         continue;
       }
+      // C is constant: its value at q = 0, t = 0, exact (the parameters stay symbols)
+      exmap zero;
+      for (const auto& c : ctx.s.coordinates) zero[c.q] = 0;
+      zero[ctx.s.t] = 0;
       Mat3 Cc;
       for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) Cc[i][j] = normal(C[i][j].expand());
+        for (int j = 0; j < 3; ++j) Cc[i][j] = normal(C[i][j].subs(zero));
       Mat3 J;
       for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) J[i][j] = b.inertia[i][j];

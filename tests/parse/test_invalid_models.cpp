@@ -43,6 +43,13 @@ const Expected kCases[] = {
     {"malformed_nan_default.yaml", 4, 17, "default value of parameter 'm' is not a constant"},
     {"malformed_macro_name.yaml", 4, 30, "parameter 'M_PI' is a reserved word"},
     {"malformed_library_model_name.yaml", 2, 7, "model name 'exit' is a function or type of the C library"},
+    // frames, points, joints, wheels (issue 16 item 6): located at the key that causes the error
+    {"malformed_frame_cycle.yaml", 7, 15, "frame cycle: A -> B -> A"},
+    {"malformed_point_undeclared_frame.yaml", 8, 14, "unknown frame 'Q'"},
+    {"malformed_unknown_frame_body.yaml", 8, 87, "unknown frame 'AA'"},
+    {"malformed_wheel_vertical_axle.yaml", 13, 39, "the axle is along the ground normal in every configuration"},
+    {"malformed_wheel_flat_at_reference.yaml", 16, 39, "the axle is along the ground normal at the reference"},
+    {"malformed_closure_unknown_point.yaml", 10, 21, "unknown point 'Q'"},
 };
 }  // namespace
 
