@@ -47,11 +47,15 @@ endif()
 # fuzz_parsers: libFuzzer over the model parser, the scene request reader and input expressions.
 option(MAGGI_FUZZ "Build the libFuzzer target fuzz_parsers (needs clang)" OFF)
 if(MAGGI_FUZZ)
+  find_package(Boost 1.66 REQUIRED)  # free_sled.cpp's quadrature, which scene.cpp calls
   # the parse stage's sources only (not all of maggi_core): the CI stage builds it in about a minute
   add_executable(fuzz_parsers EXCLUDE_FROM_ALL tests/fuzz/fuzz_parsers.cpp src/run/time_function.cpp
+    src/run/scene.cpp src/run/free_sled.cpp src/run/compiled_model.cpp
     src/diag/diagnostics.cpp src/parse/parse_model.cpp src/parse/expr_parser.cpp src/parse/scene_request.cpp)
   target_include_directories(fuzz_parsers PRIVATE ${PROJECT_SOURCE_DIR}/src)
-  target_link_libraries(fuzz_parsers PRIVATE PkgConfig::GINAC fmt::fmt yaml-cpp)
+  target_compile_definitions(fuzz_parsers PRIVATE MAGGI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(fuzz_parsers PRIVATE PkgConfig::GINAC fmt::fmt yaml-cpp Eigen3::Eigen Boost::headers
+    ${CMAKE_DL_LIBS})
   target_link_options(fuzz_parsers PRIVATE -fsanitize=fuzzer)
   maggi_warnings(fuzz_parsers)
 endif()

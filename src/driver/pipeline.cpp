@@ -212,11 +212,10 @@ int run_pipeline(const Options& opt, std::ostream& out, Diagnostics& diags) {
   if (!spec) return kModelError;
   if (!opt.namespace_name.empty()) {
     const std::string& ns = opt.namespace_name;
-    bool ok = !std::isdigit(static_cast<unsigned char>(ns[0]));
-    for (char c : ns) ok = ok && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
-    if (!ok) {
-      diags.error({"--namespace", 0, 0}, fmt::format("'{}' is not a C++ identifier", ns),
-                  "letters, digits and underscores, not starting with a digit");
+    if (auto why = namespace_name_problem(ns); !why.empty()) {
+      diags.error({"--namespace", 0, 0}, fmt::format("namespace '{}' {}", ns, why),
+                  fmt::format("choose another name for the emitted namespace, e.g. {}",
+                              namespace_name_problem(ns + "_model").empty() ? ns + "_model" : "my_model"));
       return kUsageError;
     }
     spec->name = ns;

@@ -16,6 +16,12 @@ namespace maggi {
 // disabled effects used are dropped too (ModelSpec::specialization says what was done). Names
 // the model does not have are errors at the scene's line; outputs that miss a disabled effect
 // are warnings. Without a request: every effect enabled, every output.
+// Why NAME cannot name the emitted namespace (the model's name or --namespace), as the end of a
+// sentence "'NAME' ...": not an identifier, reserved to the implementation, a C++ keyword, a
+// standard macro, a name of the emitted code, or a global function or type of the C library.
+// Empty when it can.
+std::string namespace_name_problem(const std::string& name);
+
 std::optional<ModelSpec> parse_model(const std::string& path, Diagnostics& diags,
                                      const SceneRequest* request = nullptr);
 std::optional<ModelSpec> parse_model_text(const std::string& text, const std::string& path, Diagnostics& diags,

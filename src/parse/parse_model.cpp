@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "parse/detail/expr_parser.hpp"
+#include "parse/detail/yaml_message.hpp"
 #include "parse/limits.hpp"
 #include "parse/parse.hpp"
 
@@ -80,7 +81,9 @@ class ModelParser {
     try {
       root = YAML::Load(text_);
     } catch (const YAML::ParserException& e) {
-      d_.error(at(e.mark), "YAML syntax error: " + e.msg, "check indentation, colons and quoting near this point");
+      auto [msg, hint] =
+          detail::yaml_error(e, "YAML syntax error: ", "check indentation, colons and quoting near this point");
+      d_.error(at(e.mark), msg, hint);
       return std::nullopt;
     }
     if (!root.IsMap()) {
@@ -119,11 +122,11 @@ class ModelParser {
       if (scalar(*n, "name")) {
         s.name = n->Scalar();
         s.name_loc = loc(*n);
-        if (check_identifier(s.name, s.name_loc, "model name") && kGlobalLibraryNames.count(s.name))
-          d_.error(s.name_loc, fmt::format("model name '{}' is a function or type of the C library", s.name),
-                   fmt::format("the model name becomes the emitted namespace, which would collide with ::{}; "
-                               "rename it, e.g. {}_model",
-                               s.name, s.name));
+        if (check_identifier(s.name, s.name_loc, "model name")) {
+          if (auto why = namespace_name_problem(s.name); !why.empty())
+            d_.error(s.name_loc, fmt::format("model name '{}' {}", s.name, why),
+                     fmt::format("the model name becomes the emitted namespace; rename it, e.g. {}_model", s.name));
+        }
       }
     }
     if (keys.count("description") && keys["description"].IsScalar()) s.description = keys["description"].Scalar();
@@ -960,6 +963,24 @@ class ModelParser {
 };
 
 }  // namespace
+
+std::string namespace_name_problem(const std::string& name) {
+  auto letter = [](char c) { return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z'); };
+  bool ident = !name.empty() && (letter(name.front()) || name.front() == '_');
+  if (ident && name.front() == '_')  // [lex.name]: reserved in the global namespace, where this one is
+    return "starts with '_', which C++ reserves to the implementation in the global namespace";
+  for (char c : name) ident = ident && (letter(c) || (c >= '0' && c <= '9') || c == '_');
+  if (!ident) return "is not a C++ identifier (letters, digits and '_', not starting with a digit)";
+  // [lex.name]: reserved for the implementation anywhere (glibc's and GCC's own macros and builtins)
+  if (name.find("__") != std::string::npos) return "contains '__', which C++ reserves to the implementation";
+  if (name.back() == '_') return "ends in '_', which the emitted code keeps for its own names (detail_)";
+  if (kReserved.count(name))
+    return "is a C++ keyword, a standard C/C++ macro (M_PI, NAN, INFINITY, ...) or a name the emitted code uses";
+  if (kGlobalLibraryNames.count(name))
+    return fmt::format("is a function or type of the C library: `namespace {} {{` would collide with ::{}", name,
+                       name);
+  return {};
+}
 
 std::optional<ModelSpec> parse_model_text(const std::string& text, const std::string& path, Diagnostics& diags,
                                           const SceneRequest* request) {

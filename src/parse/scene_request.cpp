@@ -1,6 +1,7 @@
 #include "parse/scene_request.hpp"
 
 #include "parse/detail/expr_parser.hpp"
+#include "parse/detail/yaml_message.hpp"
 
 #include <fmt/format.h>
 
@@ -135,8 +136,9 @@ std::optional<SceneRequest> load_scene_request(const std::string& path, Diagnost
     d.error({path, 0, 0}, "cannot open the scene file", "check the path");
     return std::nullopt;
   } catch (const YAML::ParserException& e) {
-    d.error({path, e.mark.line + 1, e.mark.column + 1}, "malformed YAML: " + e.msg,
-            "a scene is a YAML mapping: key: value, nested maps indented consistently");
+    auto [msg, hint] = detail::yaml_error(e, "malformed YAML: ",
+                                          "a scene is a YAML mapping: key: value, nested maps indented consistently");
+    d.error({path, e.mark.line + 1, e.mark.column + 1}, msg, hint);
     return std::nullopt;
   }
   if (!root.IsMap()) {

@@ -176,14 +176,20 @@ void integrate_cvode(const Problem& pb, const RunSettings& rs, Trajectory<double
   long steps = 0;
   for (std::size_t k = 1; k < times.size(); ++k) {
     if (!rs.dense) check(CVodeSetStopTime(s.mem, times[k]), "CVodeSetStopTime");
+    // CVODE's mxstep counts the steps of one call (to the next output): what is left of the run's
+    // limit, so that max_steps bounds the whole run as it does for the other methods
+    check(CVodeSetMaxNumSteps(s.mem, std::max(1L, rs.max_steps - steps)), "CVodeSetMaxNumSteps");
     double t = times[k - 1];
     const int flag = CVode(s.mem, times[k], s.y, &t, CV_NORMAL);
     CVodeGetNumSteps(s.mem, &steps);
     if (flag == CV_TOO_MUCH_WORK || steps > rs.max_steps)
-      throw IntegrationError(fmt::format("step limit ({}) reached at t = {:.6g}; the problem may be "
-                                         "stiff (try cvode_bdf or rosenbrock4) or max_steps too small",
-                                         rs.max_steps, t),
-                             t);
+      throw IntegrationError(
+          fmt::format("step limit ({}) reached at t = {:.6g}; {}{}", rs.max_steps, t,
+                      bdf ? "cvode_bdf is already an implicit method: the equations may be singular or not finite "
+                            "near there, or max_steps too small"
+                          : "the problem may be stiff (try cvode_bdf or rosenbrock4) or max_steps too small",
+                      user.last_nonfinite.empty() ? "" : "; last " + user.last_nonfinite),
+          t);
     if (flag < 0) {
       const std::unique_ptr<char, void (*)(void*)> name(CVodeGetReturnFlagName(flag), std::free);
       throw IntegrationError(fmt::format("{} failed at t = {:.6g} ({}): {}{}", name_of(rs.method), t,

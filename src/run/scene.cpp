@@ -1,14 +1,17 @@
 #include "run/scene.hpp"
 
 #include "run/free_sled.hpp"
+#include "run/singular_monitor.hpp"
 
 #include "parse/limits.hpp"
+#include "parse/detail/yaml_message.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <map>
 
 #include <Eigen/Dense>
@@ -79,8 +82,9 @@ class SceneReader {
       error({path_, 0, 0}, "cannot open the scene file", "check the path");
       return std::nullopt;
     } catch (const YAML::ParserException& e) {
-      error({path_, e.mark.line + 1, e.mark.column + 1}, "malformed YAML: " + e.msg,
-            "a scene is a YAML mapping: key: value, nested maps indented consistently");
+      auto [msg, hint] = maggi::detail::yaml_error(
+          e, "malformed YAML: ", "a scene is a YAML mapping: key: value, nested maps indented consistently");
+      error({path_, e.mark.line + 1, e.mark.column + 1}, msg, hint);
       return std::nullopt;
     }
     Scene sc;
@@ -603,6 +607,52 @@ const Scene& with_rates_completed(const Scene& sc, const CompiledModel& m, const
   return storage;
 }
 
+// The equations must be defined at the initial state, said here at the scene's initial: rather than
+// as a failed first step (a right-hand side of 4e14 from a pivot that rounded to 6e-17 made CVODE
+// take 2e7 steps of 1e-10 before it gave up):
+// - the formulation's pivots must not vanish within the rounding of the state: a pivot that changes
+//   sign when one coordinate moves by 8 eps max(1, |q|) is zero as far as the state can tell
+//   (cos(phi) at phi = fl(pi/2) is 6.1e-17), and the equations divide by it;
+// - the right-hand side must be finite (the emitted LDL^T poisons it with NaN when the reduced mass
+//   matrix is singular to working precision; a parameter such as a zero mass does that).
+bool equations_defined_at_start(const Scene& sc, const CompiledModel& m, const Problem& pb, Diagnostics& diags) {
+  const SourceLoc where = sc.initial_at.line ? sc.initial_at : sc.at;
+  const double t0 = pb.t0();
+  if (m.n_pivots > 0 && m.f64.pivots) {
+    const auto np = std::size_t(m.n_pivots);
+    std::vector<double> at0(np), moved(np), x(pb.x0);
+    m.f64.pivots(t0, x.data(), pb.p.data(), pb.u.data(), at0.data());
+    std::vector<bool> vanishes(np, false);
+    for (std::size_t i = 0; i < np; ++i) vanishes[i] = !(at0[i] != 0);
+    for (int c = 0; c < m.n_coordinates; ++c)
+      for (double side : {-1.0, 1.0}) {
+        const double q = pb.x0[std::size_t(c)];
+        x[std::size_t(c)] = q + side * 8 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(q));
+        m.f64.pivots(t0, x.data(), pb.p.data(), pb.u.data(), moved.data());
+        x[std::size_t(c)] = q;
+        for (std::size_t i = 0; i < np; ++i) vanishes[i] = vanishes[i] || (moved[i] > 0) != (at0[i] > 0);
+      }
+    for (std::size_t i = 0; i < np; ++i) {
+      if (!vanishes[i]) continue;
+      diags.error(where,
+                  fmt::format("the initial state is on the singular set of the model's {} formulation: {} = {:.3g} "
+                              "vanishes within the rounding of the state, and the equations divide by it",
+                              m.formulation_kind, m.pivot_names[i], at0[i]),
+                  "start away from that set, or simulate with formulation: null_space (or auto, the default), "
+                  "which has no singular set");
+      return false;
+    }
+  }
+  std::vector<double> xdot(std::size_t(m.n_state));
+  m.f64.rhs(t0, pb.x0.data(), pb.p.data(), pb.u.data(), xdot.data());
+  const std::string why = nonfinite_rhs_message(pb, t0, pb.x0.data(), xdot.data());
+  if (why.empty()) return true;
+  diags.error(where, "the equations are not defined at the initial state: " + why,
+              "check the parameters (masses and inertias positive, no two bodies that move as one) and the "
+              "initial state");
+  return false;
+}
+
 }  // namespace
 
 std::optional<Problem> bind_scene(const Scene& scene, std::shared_ptr<const CompiledModel> model,
@@ -745,6 +795,7 @@ std::optional<Problem> bind_scene(const Scene& scene, std::shared_ptr<const Comp
   };
   if (errors_since()) return std::nullopt;
   if (have_velocities && !speeds_from_velocities(sc, m, pb, pb.x0, diags, speed_rows)) return std::nullopt;
+  if (!equations_defined_at_start(sc, m, pb, diags)) return std::nullopt;
 
   // autonomy: constant inputs and xdot unchanged when only t moves (bitwise)
   pb.autonomous = pb.time_inputs.empty();

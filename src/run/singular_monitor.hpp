@@ -70,8 +70,9 @@ std::string nonfinite_rhs_message(const Problem& pb, S t, const S* x, const S* x
   const bool acceleration = bad >= m.n_coordinates;
   return fmt::format("at t = {:.6g} the right-hand side is not finite: d({})/dt = {} at the state [{}]; {}",
                      double(t), m.state_names[std::size_t(bad)], double(xdot[bad]), state,
-                     acceleration ? "the reduced mass matrix is not positive definite there (or the model divides "
-                                    "by zero: a singular configuration or a parameter outside its range)"
+                     acceleration ? "the reduced mass matrix is singular or not positive definite there, to working "
+                                    "precision (or the model divides by zero: a singular configuration or a "
+                                    "parameter outside its range)"
                                   : "the kinematics divide by zero there (a singular configuration)");
 }
 

@@ -102,4 +102,64 @@ sed 's|kinetic_energy: "m/2|kinetic_energy: "1e-18*x*x + 12345678901234567890123
   "$src/models/sled.yaml" >"$dir/literals.yaml"
 "$gen" "$dir/literals.yaml" -o "$dir/literals.hpp" -q 2>"$dir/err" || fail "small literals: $(cat "$dir/err")"
 grep -q "e-18L\|e+23L" "$dir/literals.hpp" || fail "the literals are not in the header"
+# --namespace is checked as the model's name is: C macros, C library globals, C++ keywords, names
+# reserved to the implementation and the emitted code's own are usage errors; a plain name compiles.
+for ns in M_PI NAN INFINITY exit abs size_t std detail_ Scalar _x a__b class 1x; do
+  echo keep >"$dir/ns.hpp"
+  "$gen" "$src/models/sled.yaml" --namespace "$ns" -o "$dir/ns.hpp" -q 2>"$dir/err"
+  code=$?
+  [ $code -eq 2 ] || fail "--namespace $ns: exit $code (expected 2): $(cat "$dir/err")"
+  grep -q "namespace '$ns'" "$dir/err" && grep -q "hint:" "$dir/err" || fail "--namespace $ns: $(cat "$dir/err")"
+  [ "$(cat "$dir/ns.hpp")" = keep ] || fail "--namespace $ns: the header was replaced"
+done
+# names of the header's own members are fine as the namespace (rhs::rhs, Parameters::Parameters)
+for ns in sled_v2 Parameters rhs; do
+  "$gen" "$src/models/sled.yaml" --namespace $ns -o "$dir/ns.hpp" -q || fail "--namespace $ns fails"
+  printf '#include "ns.hpp"\nint main() { double x[5] = {0}, d[5]; %s::Parameters p; %s::Inputs u; %s::rhs(0.0, x, p, u, d); return 0; }\n' \
+    $ns $ns $ns >"$dir/ns.cpp"
+  g++ -std=c++17 -Wall -Wextra -Wpedantic -Werror -fsyntax-only -I"$dir" "$dir/ns.cpp" 2>"$dir/err" ||
+    fail "--namespace $ns: the header does not compile: $(head -5 "$dir/err")"
+done
+
+# max_steps bounds a whole CVODE run (CVODE's own limit counts the steps of one call, to the next
+# output: it is set to what is left of the run's). The free sled takes about 10 steps per output
+# interval of 0.1 at these tolerances, 200 intervals: 50 steps are far too few. cvode_bdf's
+# message suggested cvode_bdf.
+for method in cvode_adams cvode_bdf; do
+  sed "s/^integrator:.*/integrator: {method: $method, rtol: 1e-6, atol: 1e-9, max_steps: 50}/" "$scene" >"$dir/limited.yaml"
+  sed -i "s|^model: .*|model: $(cd "$src" && pwd)/models/sled.yaml|" "$dir/limited.yaml"
+  grep -q "max_steps: 50" "$dir/limited.yaml" || fail "the limited scene has no max_steps"
+  timeout 60 "$gen" simulate "$dir/limited.yaml" -q 2>"$dir/err"
+  code=$?
+  [ $code -eq 4 ] || fail "$method with max_steps 50: exit $code (expected 4): $(cat "$dir/err")"
+  grep -q "step limit (50)" "$dir/err" || fail "$method max_steps: $(cat "$dir/err")"
+  grep -q "try $method" "$dir/err" && fail "$method's step limit suggests $method: $(cat "$dir/err")"
+done
+
+# A mass matrix singular to working precision ([[1, 1], [1, 1 + k]], k = 2^-52: the LDL^T pivot
+# rounds to 2.2e-16 > 0): a located error at initial: at once, for every method; cvode_bdf ran 2e7
+# steps (94 s) and then suggested cvode_bdf.
+cat >"$dir/nearsing.yaml" <<'YAML'
+name: nearsing
+coordinates: [x, y]
+parameters: {k: 2.220446049250313e-16, g: 9.81}
+kinetic_energy: "x'^2/2 + x'*y' + (1 + k)*y'^2/2"
+potential_energy: "g*(1 - cos(x)) + g*(1 - cos(y))"
+YAML
+for method in cvode_bdf rk4 dopri5; do
+  cat >"$dir/nearsing_scene.yaml" <<YAML
+model: nearsing.yaml
+initial: {x: 0.1, y: 0.2, x_dot: 0, y_dot: 0}
+t_end: 2
+output_interval: 0.1
+integrator: {method: $method, step: 0.01}
+YAML
+  [ $method = cvode_bdf ] && sed -i 's/, step: 0.01//' "$dir/nearsing_scene.yaml"
+  [ $method = dopri5 ] && sed -i 's/, step: 0.01//' "$dir/nearsing_scene.yaml"
+  timeout 120 "$gen" simulate "$dir/nearsing_scene.yaml" -q 2>"$dir/err"
+  code=$?
+  [ $code -eq 1 ] || fail "singular mass matrix, $method: exit $code (expected 1): $(cat "$dir/err")"
+  grep -q "^$dir/nearsing_scene.yaml:2:1: error: the equations are not defined at the initial state" "$dir/err" ||
+    fail "singular mass matrix, $method: $(cat "$dir/err")"
+done
 echo "hostile inputs: all checks passed"

@@ -43,6 +43,7 @@ const Expected kCases[] = {
     {"malformed_nan_default.yaml", 4, 17, "default value of parameter 'm' is not a constant"},
     {"malformed_macro_name.yaml", 4, 30, "parameter 'M_PI' is a reserved word"},
     {"malformed_library_model_name.yaml", 2, 7, "model name 'exit' is a function or type of the C library"},
+    {"malformed_yaml_depth.yaml", 5, 1218, "the YAML nests deeper than 500 levels (yaml-cpp's limit)"},
 };
 }  // namespace
 

@@ -43,6 +43,7 @@ TEST_CASE("each bad-scene class is a clear error at its place", "[scene]") {
       {"model_not_regular.yaml", ":2:8: error: model '/dev/null' is not a regular file"},
       {"t_end_before_start.yaml", ":5:8: error: t_end (1) must be after t_start (5)"},
       {"negative_step.yaml", ":6:13: error: step must be 0 (adaptive) or positive"},
+      {"yaml_depth.yaml", ":4:1209: error: the YAML nests deeper than 500 levels (yaml-cpp's limit) here"},
   };
   std::set<std::string> covered;
   for (const auto& [file, expected] : cases) {
@@ -52,6 +53,30 @@ TEST_CASE("each bad-scene class is a clear error at its place", "[scene]") {
     CHECK(errors.find(source_path(rel) + expected) == 0);
     CHECK(errors.find("\n  hint: ") != std::string::npos);  // every error says what to do
     covered.insert(file);
+  }
+  // scenes whose equations are not defined at the start, bound to their own model
+  struct OwnModel {
+    const char* file;
+    const char* model;
+    const char* formulation;
+    const char* expected;
+  };
+  const OwnModel own[] = {
+      {"singular_mass_matrix.yaml", "models/double_pendulum.yaml", "maggi",
+       ":6:1: error: the equations are not defined at the initial state: at t = 0 the right-hand side is not "
+       "finite: d(w1)/dt = nan at the state [th1 = 0.4, th2 = 0.4, w1 = 0, w2 = 0]; the reduced mass matrix is "
+       "singular"},
+      {"singular_start.yaml", "models/sled_dependent.yaml", "maggi",
+       ":7:1: error: the initial state is on the singular set of the model's hadamard formulation: cos(phi) (pivot "
+       "of the dependent velocities y') = 6.12e-17 vanishes within the rounding of the state"},
+  };
+  for (const auto& c : own) {
+    const std::string rel = std::string("models/scenes/invalid/") + c.file;
+    const std::string errors = scene_errors(rel, emitted_model(c.model, maggi::HeaderOptions{c.formulation}));
+    INFO(errors);
+    CHECK(errors.find(source_path(rel) + c.expected) == 0);
+    CHECK(errors.find("\n  hint: ") != std::string::npos);
+    covered.insert(c.file);
   }
   // every file in models/scenes/invalid is a case here (its name says it must fail)
   for (const auto& e : std::filesystem::directory_iterator(source_path("models/scenes/invalid")))

@@ -23,13 +23,14 @@ S quiet_nan() {
 }
 
 // LDL^T of a symmetric positive definite K x K matrix (row-major, lower triangle used) in place,
-// without pivoting; false on a pivot that is not positive.
+// without pivoting; false on a pivot that is not positive to working precision (below 2 K eps M_jj,
+// its rounding error: see templates/model.hpp.in).
 template <class S>
 bool ldlt_factor(S* M, int K) {
   for (int j = 0; j < K; ++j) {
     S d = M[j * K + j];
     for (int k = 0; k < j; ++k) d -= M[j * K + k] * M[j * K + k] * M[k * K + k];
-    if (!(d > S(0))) return false;
+    if (!(d > S(real_t<S>(2 * K) * std::numeric_limits<real_t<S>>::epsilon()) * M[j * K + j])) return false;
     M[j * K + j] = d;
     for (int i = j + 1; i < K; ++i) {
       S s = M[i * K + j];
