@@ -121,6 +121,8 @@ int simulate_main(int argc, char** argv) {
     const std::string what = e.what();
     const char* hint = what.find("singular set") != std::string::npos
                            ? "this formulation cannot pass its singular set; formulation: null_space integrates through it"
+                       : what.find("scene's input") != std::string::npos
+                           ? "change the input's expression under inputs: so that it is finite from t_start to t_end"
                        : what.find("right-hand side is not finite") != std::string::npos
                            ? "check the parameters (masses and inertias positive) and the initial state"
                            : "tighten the tolerances, reduce the step, or use rosenbrock4 for stiff scenes";

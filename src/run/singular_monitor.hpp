@@ -62,6 +62,14 @@ std::string nonfinite_rhs_message(const Problem& pb, S t, const S* x, const S* x
   if (bad < 0) return {};
   for (int i = 0; i < m.n_state; ++i)
     if (!std::isfinite(x[i])) return {};  // the state itself diverged: the recorder says so
+  // a scene input that is not finite between output times (bind_scene checks it at them)
+  for (const auto& [i, f] : pb.time_inputs) {
+    const double v = f(double(t));
+    if (!std::isfinite(v))
+      return fmt::format("at t = {:.6g} the right-hand side is not finite because the scene's input '{}' is {} "
+                         "there: an input must be finite over the whole run",
+                         double(t), m.input_names[std::size_t(i)], v);
+  }
   std::string state;
   constexpr int kShown = 12;
   for (int i = 0; i < m.n_state && i < kShown; ++i)

@@ -162,4 +162,19 @@ YAML
   grep -q "^$dir/nearsing_scene.yaml:2:1: error: the equations are not defined at the initial state" "$dir/err" ||
     fail "singular mass matrix, $method: $(cat "$dir/err")"
 done
+# An input with a pole between output times (1/(t - 0.05), outputs every 0.1): rk4 lands on it, and
+# the run names the input (it blamed the mass matrix).
+cat >"$dir/pole.yaml" <<YAML
+model: $(cd "$src" && pwd)/models/sled.yaml
+inputs: {X: 0, M: "1/(t - 0.05)"}
+initial: {x: 0, y: 0, phi: 0, v: 0.3, w: 2.0}
+t_end: 2
+output_interval: 0.1
+integrator: {method: rk4, step: 0.01}
+YAML
+grep -q "t - 0.05" "$dir/pole.yaml" || fail "the pole scene has no input"
+timeout 60 "$gen" simulate "$dir/pole.yaml" -q 2>"$dir/err"
+code=$?
+[ $code -eq 4 ] || fail "input with a pole: exit $code (expected 4): $(cat "$dir/err")"
+grep -q "the scene's input 'M' is inf there" "$dir/err" || fail "input with a pole: $(cat "$dir/err")"
 echo "hostile inputs: all checks passed"

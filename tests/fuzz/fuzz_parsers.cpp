@@ -14,6 +14,7 @@
 #include <system_error>
 #include <unistd.h>
 
+#include "driver/pipeline.hpp"
 #include "parse/parse.hpp"
 #include "parse/scene_request.hpp"
 #include "run/scene.hpp"
@@ -51,6 +52,14 @@ void load_scene_file(const std::string& text) {
 }
 
 }  // namespace
+
+// compiled_model.cpp is linked for CompiledModel's name lookups (scene.cpp's bind_scene uses them);
+// its cache writes go through the driver's write_atomically. The fuzz target never builds or
+// caches a model, so it links this refusal instead of the whole code generator.
+bool maggi::write_atomically(const std::string& path, const std::string&, std::string& error) {
+  error = "the fuzz target writes no files (" + path + ")";
+  return false;
+}
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
