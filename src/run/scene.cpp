@@ -616,6 +616,8 @@ const Scene& with_rates_completed(const Scene& sc, const CompiledModel& m, const
 // - the right-hand side must be finite (the emitted LDL^T poisons it with NaN when the reduced mass
 //   matrix is singular to working precision; a parameter such as a zero mass does that).
 bool equations_defined_at_start(const Scene& sc, const CompiledModel& m, const Problem& pb, Diagnostics& diags) {
+  // linearize checks its operating point itself (the Jacobian there, "not finite at the operating point")
+  if (sc.purpose == ScenePurpose::linearize) return true;
   const SourceLoc where = sc.initial_at.line ? sc.initial_at : sc.at;
   const double t0 = pb.t0();
   if (m.n_pivots > 0 && m.f64.pivots) {
