@@ -50,6 +50,7 @@ const Expected kCases[] = {
     {"malformed_wheel_vertical_axle.yaml", 13, 39, "the axle is along the ground normal in every configuration"},
     {"malformed_wheel_flat_at_reference.yaml", 16, 39, "the axle is along the ground normal at the reference"},
     {"malformed_closure_unknown_point.yaml", 10, 21, "unknown point 'Q'"},
+    {"malformed_yaml_depth.yaml", 5, 1218, "the YAML nests deeper than 500 levels (yaml-cpp's limit)"},
 };
 }  // namespace
 
