@@ -20,4 +20,10 @@ cmake --build build-asan --target maggi-gen test_parse test_derive test_emit --p
 # leaks: GiNaC keeps its flyweights until exit, which LeakSanitizer would report
 export ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 cd build-asan
-ctest --output-on-failure --timeout 900 -R '^(test_parse|test_derive|test_emit|cli_errors_leave_no_output|cli_hostile_inputs)$'
+# test_derive without its [large] case (the n-trailers N >= 16: most of the stage's time under ASan,
+# and the same code paths as N = 8); test_emit without [term_order] (exact strings in GiNaC's
+# canonical order, which follows the address layout, and ASan's layout is not the normal build's).
+# Both run in full in the normal build.
+./test_derive '~[large]'
+./test_emit '~[term_order]'
+ctest --output-on-failure --timeout 900 -R '^(test_parse|cli_errors_leave_no_output|cli_hostile_inputs)$'

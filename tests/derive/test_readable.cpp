@@ -13,11 +13,17 @@ using namespace GiNaC;
 
 namespace {
 
-std::vector<std::string> library_models() {
+// The library's models; `large`: only the n-trailers with N >= 16 (their own [large] test case,
+// which the sanitizer stage leaves out: under ASan they take most of its time), else all others.
+std::vector<std::string> library_models(bool large = false) {
   std::vector<std::string> out;
   for (const char* dir : {"/models", "/models/ntrailer"})
-    for (const auto& f : std::filesystem::directory_iterator(std::string(MAGGI_SOURCE_DIR) + dir))
-      if (f.path().extension() == ".yaml") out.push_back(f.path().string());
+    for (const auto& f : std::filesystem::directory_iterator(std::string(MAGGI_SOURCE_DIR) + dir)) {
+      if (f.path().extension() != ".yaml") continue;
+      const std::string stem = f.path().stem().string();
+      const bool is_large = stem.rfind("ntrailer_N", 0) == 0 && std::stoi(stem.substr(10)) >= 16;
+      if (is_large == large) out.push_back(f.path().string());
+    }
   std::sort(out.begin(), out.end());
   return out;
 }
@@ -79,8 +85,8 @@ TEST_CASE("simplification: the sled's mass-matrix entry m sin^2 + m cos^2 is m",
   CHECK(maggi::inline_steps(d.sys.Mbar(0, 0), d.sys.steps).is_equal(m));
 }
 
-TEST_CASE("readable equations are the kernels' quantities, for every library model", "[derive][readable]") {
-  for (const auto& path : library_models()) {
+static void check_readable_equations(const std::vector<std::string>& models) {
+  for (const auto& path : models) {
     INFO(path);
     const auto d = derive_model(path, true);
     const auto& S = d.sys;
@@ -113,6 +119,16 @@ TEST_CASE("readable equations are the kernels' quantities, for every library mod
     // named quantities are few beside the steps: a reader follows them
     CHECK(R.defs.size() <= S.steps.size());
   }
+}
+
+TEST_CASE("readable equations are the kernels' quantities, for every library model", "[derive][readable]") {
+  check_readable_equations(library_models());
+}
+
+TEST_CASE("readable equations are the kernels' quantities, n-trailers N >= 16", "[derive][readable][large]") {
+  const auto models = library_models(true);
+  REQUIRE(models.size() >= 3);  // N = 16, 32, 64
+  check_readable_equations(models);
 }
 
 TEST_CASE("singular sets: simplest form, stated once", "[derive][singular]") {

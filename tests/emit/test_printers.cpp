@@ -34,7 +34,10 @@ TEST_CASE("C++ printer: leaves", "[emit][printer]") {
   CHECK(cpp(Pi) == "Scalar(3.141592653589793238462643383279502884L)");
 }
 
-TEST_CASE("C++ printer: sums, products, quotients", "[emit][printer]") {
+// [term_order]: the expected strings are in GiNaC's canonical order, which follows the addresses of
+// type_info objects; the test main fixes the layout (ASLR off), but an ASan build lays memory out
+// differently, so scripts/sanitize.sh leaves these cases to the normal build.
+TEST_CASE("C++ printer: sums, products, quotients", "[emit][printer][term_order]") {
   auto& s = S();
   CHECK(cpp(s.x + s.y) == "x + y");
   CHECK(cpp(s.x - s.y) == "x - y");
@@ -49,7 +52,7 @@ TEST_CASE("C++ printer: sums, products, quotients", "[emit][printer]") {
   CHECK(cpp(-s.x / s.y) == "-x/y");
 }
 
-TEST_CASE("C++ printer: powers and functions", "[emit][printer]") {
+TEST_CASE("C++ printer: powers and functions", "[emit][printer][term_order]") {
   auto& s = S();
   CHECK(cpp(pow(s.x, 2)) == "x*x");
   CHECK(cpp(pow(s.x, 3)) == "x*x*x");
@@ -82,7 +85,7 @@ TEST_CASE("C++ printer: constants beyond 2^53 as their nearest double", "[emit][
   CHECK(cpp(numeric(9007199254740993) * S().x) == "Scalar(9007199254740992L)*x");
 }
 
-TEST_CASE("LaTeX printer: nodes", "[emit][printer]") {
+TEST_CASE("LaTeX printer: nodes", "[emit][printer][term_order]") {
   auto& s = S();
   CHECK(tex(s.phi) == "\\phi");
   CHECK(tex(s.x * s.y) == "x y");
