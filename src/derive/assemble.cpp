@@ -4,6 +4,7 @@
 
 #include "derive/derive.hpp"
 #include "derive/detail/calculus.hpp"
+#include "parse/quaternion.hpp"
 
 namespace maggi::detail {
 
@@ -68,6 +69,21 @@ BodyKinematics body_kinematics(const ModelSpec& spec, const Body& b) {
     k.R = elementary(2, b.heading.value);
     ex rate = total_derivative(spec, b.heading.value);
     k.omega = k.omega_b = {0, 0, rate};
+  } else if (b.kind == BodyKind::rigid && b.quaternion) {
+    // Euler parameters (parse/quaternion.hpp): R = E G^T, omega = 2 E e', omega_b = 2 G e', all
+    // polynomial in e and e'. They hold as stated on |e| = 1 only; off it they are extensions that
+    // agree there, which is all Maggi's equations need: the norm row is enforced after the
+    // differentiations (remark 3), and what differs off |e| = 1 is along its gradient, removed by
+    // the projection on the admissible directions (Eq. 33).
+    quaternion::Row4 e, ed;
+    for (int j = 0; j < 4; ++j) {
+      const Coordinate& c = spec.coordinates[b.quaternion->coordinate[j]];
+      e[j] = c.q, ed[j] = c.qd;
+    }
+    const auto R = quaternion::R(e);
+    for (int i = 0; i < 3; ++i) k.R[i] = R[i];
+    k.omega = quaternion::rate(quaternion::E(e), ed);
+    k.omega_b = quaternion::rate(quaternion::G(e), ed);
   } else if (b.kind == BodyKind::rigid) {
     // Composition of elementary rotations, the angular velocity built up with them:
     //   about a body axis e:  R <- R R_e,  omega <- omega + R e a',   omega_b <- R_e^T omega_b + e a'

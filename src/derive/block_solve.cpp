@@ -192,7 +192,8 @@ BlockInverse eliminate(const matrix& B, const Define& define, const lst& config_
 
 }  // namespace
 
-PlanResult plan_blocks(const matrix& a, const Define& define, const lst& config_syms) {
+PlanResult plan_blocks(const matrix& a, const Define& define, const lst& config_syms,
+                       const std::vector<KnownBlock>& known) {
   const int n = static_cast<int>(a.rows());
   std::vector<std::vector<int>> adj(n);
   for (int r = 0; r < n; ++r)
@@ -226,7 +227,26 @@ PlanResult plan_blocks(const matrix& a, const Define& define, const lst& config_
     matrix B(s, s);
     for (unsigned i = 0; i < s; ++i)
       for (unsigned j = 0; j < s; ++j) B(i, j) = a(rows[i], cols[j]);
-    BlockInverse bi = eliminate(B, define, config_syms);
+    // a known block: its inverse permuted to this block's order
+    const KnownBlock* kb = nullptr;
+    for (const auto& k : known) {
+      std::vector<int> kr = k.rows, kc = k.cols;
+      std::sort(kr.begin(), kr.end());
+      std::sort(kc.begin(), kc.end());
+      if (kr == rows && kc == cols) kb = &k;
+    }
+    BlockInverse bi;
+    if (kb) {
+      auto at = [](const std::vector<int>& v, int x) {
+        return static_cast<unsigned>(std::find(v.begin(), v.end(), x) - v.begin());
+      };
+      bi.inv = matrix(s, s);
+      for (unsigned i = 0; i < s; ++i)
+        for (unsigned j = 0; j < s; ++j) bi.inv(i, j) = kb->inverse(at(kb->cols, cols[i]), at(kb->rows, rows[j]));
+      bi.det = kb->det;
+    } else {
+      bi = eliminate(B, define, config_syms);
+    }
     if (bi.singular) {
       PlanResult res;
       res.failure = PlanFailure::singular_block;
@@ -239,6 +259,7 @@ PlanResult plan_blocks(const matrix& a, const Define& define, const lst& config_
     plan.det.push_back(bi.det);
     plan.eliminated.push_back(bi.eliminated);
     plan.config_pivots.push_back(bi.config_pivots);
+    plan.known.push_back(kb ? kb->what : std::string());
   }
   PlanResult res;
   res.plan = std::move(plan);
@@ -319,6 +340,12 @@ std::string describe(const BlockPlan& plan, const GiNaC::lst& config_syms) {
                                     "inverted in closed form, the coupled block of {}; ",
                                     plan.cols.size(), *std::max_element(sizes.begin(), sizes.end()),
                                     kMaxClosedFormBlock, eliminated);
+  std::string known;
+  for (const auto& k : plan.known)
+    if (!k.empty()) known += (known.empty() ? "" : ", ") + k;
+  if (!known.empty())
+    s += fmt::format("the 4x4 block{} of {} inverted as [e, G^T]/2 (orthogonal on |e| = 1); ",
+                     known.find(',') == std::string::npos ? "" : "s", known);
   if (divisions == 0 && config_pivots == 0)
     s += "no pivot depends on q or t (no division by a function of the configuration)";
   else if (config_pivots == 0)

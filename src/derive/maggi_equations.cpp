@@ -258,7 +258,7 @@ std::optional<MaggiSystem> derive(const ModelSpec& spec, Diagnostics& d, const D
   auto define = [&](const std::string& name, const ex& rhs) { return sb.define(name, rhs); };
   lst config_syms{S.t};
   for (const auto& q : S.q) config_syms.append(q);
-  auto plan_res = detail::plan_blocks(S.a, define, config_syms);
+  auto plan_res = detail::plan_blocks(S.a, define, config_syms, qv->known_blocks);
   if (!plan_res.plan) {
     int row = plan_res.bad_rows.empty() ? 0 : plan_res.bad_rows.front();
     SourceLoc l = row < S.m ? as->constraints[row].loc : spec.completion_loc;

@@ -8,6 +8,7 @@
 
 #include "derive/detail/calculus.hpp"
 #include "derive/detail/quasi_velocity_matrix.hpp"
+#include "parse/quaternion.hpp"
 
 namespace maggi::detail {
 
@@ -119,10 +120,18 @@ std::optional<QuasiVelocityMatrix> quasi_velocity_matrix(const ModelSpec& spec,
   }
   if (spec.completion == Completion::quasi_velocities) {
     if (static_cast<int>(spec.quasi_velocities.size()) != n - m) {
+      int formed = 0;
+      for (const auto& b : spec.bodies) formed += b.quaternion ? 3 : 0;
       d.error(spec.completion_loc,
-              fmt::format("{} quasi-velocities given, but n - m = {} - {} = {} are needed", spec.quasi_velocities.size(),
-                          n, m, n - m),
-              "give one completing row per degree of freedom (Eq. 19)");
+              formed ? fmt::format("{} quasi-velocities ({} formed for the quaternion bodies, {} given), but n - m = "
+                                   "{} - {} = {} are needed",
+                                   spec.quasi_velocities.size(), formed, spec.quasi_velocities.size() - formed, n, m,
+                                   n - m)
+                     : fmt::format("{} quasi-velocities given, but n - m = {} - {} = {} are needed",
+                                   spec.quasi_velocities.size(), n, m, n - m),
+              formed ? "a quaternion body's speeds are formed for it (its angular velocity); give one more completing "
+                       "row per remaining degree of freedom under quasi_velocities (Eq. 19)"
+                     : "give one completing row per degree of freedom (Eq. 19)");
       return std::nullopt;
     }
     for (int j = 0; j < n - m; ++j) {
@@ -189,6 +198,29 @@ std::optional<QuasiVelocityMatrix> quasi_velocity_matrix(const ModelSpec& spec,
   for (int r = 0; r < n; ++r)
     for (int c = 0; c < n; ++c) out.a(r, c) = rows[r][c];
   out.a_t = offsets;
+  if (spec.completion == Completion::quasi_velocities) {
+    // Each quaternion's rows 2 [e^T; G] (its norm row: after the velocity rows among the holonomic
+    // ones; its speeds at m + first_speed) and their inverse on |e| = 1, [e, G^T] / 2.
+    for (const auto& b : spec.bodies) {
+      if (!b.quaternion) continue;
+      const auto& qo = *b.quaternion;
+      quaternion::Row4 e;
+      for (int j = 0; j < 4; ++j) e[j] = spec.coordinates[qo.coordinate[j]].q;
+      const auto G = quaternion::G(e);
+      KnownBlock kb;
+      kb.rows = {static_cast<int>(spec.constraints.size()) + qo.norm_row};
+      for (int j = 0; j < 3; ++j) kb.rows.push_back(m + qo.first_speed + j);
+      kb.cols.assign(qo.coordinate.begin(), qo.coordinate.end());
+      kb.inverse = matrix(4, 4);
+      for (int i = 0; i < 4; ++i) {
+        kb.inverse(i, 0) = e[i] / 2;
+        for (int j = 0; j < 3; ++j) kb.inverse(i, j + 1) = G[j][i] / 2;
+      }
+      kb.det = 16;
+      kb.what = "the quaternion of " + b.name;
+      out.known_blocks.push_back(kb);
+    }
+  }
   return out;
 }
 

@@ -79,6 +79,18 @@ struct ElementaryRotation {
   ExprField angle;         // in q and t
 };
 
+// A rigid body's orientation as Euler parameters (`orientation: {quaternion: [e0, e1, e2, e3]}`,
+// parse/quaternion.hpp): four coordinates, the unit-norm row among the holonomic constraints and the
+// body-axis angular velocity 2 G(e) e' as three quasi-velocities, all formed by the parser.
+struct QuaternionOrientation {
+  std::array<int, 4> coordinate{-1, -1, -1, -1};  // indices into coordinates: e0 (scalar part), e1, e2, e3
+  SourceLoc loc;                                  // the `quaternion:` key
+  int norm_row = -1;                              // index into holonomic_constraints: e.e - 1 = 0
+  int first_speed = -1;                           // quasi_velocities[first_speed + j], j < 3: omega_b,j
+  std::array<std::string, 3> speeds;              // their names (`speeds:`, default BODY_w1..BODY_w3)
+  std::array<SourceLoc, 3> speed_locs;
+};
+
 // A body from which the kinetic energy is formed (Eq. 11's integral over dm in closed form):
 //   particle  T = m/2 v.v
 //   planar    T = m/2 v.v + I/2 heading'^2  (I central, about the plane normal z)
@@ -94,6 +106,7 @@ struct Body {
   std::array<std::array<GiNaC::ex, 3>, 3> inertia{{{0, 0, 0}, {0, 0, 0}, {0, 0, 0}}};  // rigid (3 x 3, symmetric)
   SourceLoc inertia_loc;
   std::vector<ElementaryRotation> orientation;   // rigid: applied in order
+  std::optional<QuaternionOrientation> quaternion;  // rigid, instead of `orientation`
 };
 
 // A force vector applied at a point: Q_i += F . d v_P / d q'_i (the partial velocities).

@@ -11,6 +11,7 @@
 #include "parse/detail/expr_parser.hpp"
 #include "parse/limits.hpp"
 #include "parse/parse.hpp"
+#include "parse/quaternion.hpp"
 
 namespace maggi {
 namespace {
@@ -268,11 +269,21 @@ class ModelParser {
     s.generalized_forces.assign(s.coordinates.size(), ExprField{0, "0", {}});
     if (keys.count("generalized_forces")) generalized_forces(keys["generalized_forces"], s, s.generalized_forces);
     if (keys.count("effects")) effects(keys["effects"], s);
-    if (have_qv) {
+    const bool have_quaternion = complete_quaternions(s);
+    if (have_quaternion && have_dep)
+      d_.error(key_locs_["dependent"], "a model with a quaternion body cannot use `dependent:`",
+               "a quaternion's speeds are its body's angular velocity, quasi-velocities formed automatically; "
+               "give the other coordinates' speeds under `quasi_velocities:` instead");
+    // null_space with only the quaternions' speeds, and other coordinates left: no completion needed
+    const bool quaternion_complete = have_quaternion && (have_qv || s.formulation != Formulation::null_space ||
+                                                         static_cast<int>(s.quasi_velocities.size()) == s.n() - s.m());
+    if (have_qv || quaternion_complete) {
       const auto& qv = keys["quasi_velocities"];
       s.completion = Completion::quasi_velocities;
-      s.completion_loc = key_locs_["quasi_velocities"];
-      if (qv.IsMap()) {
+      s.completion_loc = have_qv ? key_locs_["quasi_velocities"] : s.bodies[first_quaternion_body_].quaternion->loc;
+      if (!have_qv) {
+        // the quaternions' speeds complete a alone
+      } else if (qv.IsMap()) {
         for (auto it = qv.begin(); it != qv.end(); ++it) {
           QuasiVelocity w;
           w.name = it->first.Scalar();
@@ -285,7 +296,7 @@ class ModelParser {
       } else {
         d_.error(loc(qv), "quasi_velocities must be a mapping name: expression", "e.g. `{v: \"cos(phi)*x' + sin(phi)*y'\", w: \"phi'\"}`");
       }
-    } else if (have_dep) {
+    } else if (have_dep && !have_quaternion) {
       const auto& dep = keys["dependent"];
       s.completion = Completion::dependent;
       s.completion_loc = key_locs_["dependent"];
@@ -307,6 +318,8 @@ class ModelParser {
           s.dependent_locs.push_back(loc(item));
         }
       }
+    } else if (have_dep) {
+      // reported above
     } else if (s.m() > 0 && s.formulation != Formulation::null_space) {
       d_.error({path_, 1, 1}, "the model has constraints but neither quasi_velocities nor dependent",
                "add `quasi_velocities:` with n - m completing rows (Eq. 19) or `dependent: [...]` (Eq. 36), "
@@ -552,7 +565,7 @@ class ModelParser {
       } else {
         forbid("heading", "planar");
         if (require("inertia")) rigid_inertia(k["inertia"], b);
-        if (require("orientation")) orientation(k["orientation"], b);
+        if (require("orientation")) orientation(k["orientation"], b, s);
       }
       s.bodies.push_back(b);
     }
@@ -588,10 +601,11 @@ class ModelParser {
         }
   }
 
-  void orientation(const YAML::Node& n, Body& b) {
+  void orientation(const YAML::Node& n, Body& b, const ModelSpec& s) {
     const char* hint = "orientation is a list of elementary rotations applied in order, e.g. "
                        "`[{body_z: psi}, {body_x: theta}, {body_y: phi}]`; body_x/y/z turn about the body's current "
-                       "axes, space_x/y/z about the fixed axes";
+                       "axes, space_x/y/z about the fixed axes; or `{quaternion: [e0, e1, e2, e3]}`";
+    if (n.IsMap()) return quaternion(n, b, s);
     if (!n.IsSequence() || n.size() == 0) {
       d_.error(loc(n), "orientation must be a list of elementary rotations", hint);
       return;
@@ -615,6 +629,129 @@ class ModelParser {
       e.angle = expression(it->second, "rotation angle", kNoVelocity);
       b.orientation.push_back(e);
     }
+  }
+
+  // `orientation: {quaternion: [e0, e1, e2, e3], speeds: [w1, w2, w3]}` (parse/quaternion.hpp): the
+  // coordinates are checked here, the rows they bring are formed by complete_quaternions.
+  void quaternion(const YAML::Node& n, Body& b, const ModelSpec& s) {
+    const char* hint = "a quaternion orientation is `{quaternion: [e0, e1, e2, e3]}` naming four coordinates (e0 the "
+                       "scalar part), with optional `speeds: [w1, w2, w3]` naming the body-axis angular velocity";
+    std::map<std::string, YAML::Node> k;
+    if (!item_keys(n, {"quaternion", "speeds"}, "a quaternion orientation", hint, k)) return;
+    if (!k.count("quaternion")) {
+      d_.error(loc(n), "an orientation mapping needs `quaternion:`", hint);
+      return;
+    }
+    QuaternionOrientation qo;
+    qo.loc = item_locs_["quaternion"];
+    const YAML::Node& list = k["quaternion"];
+    if (!list.IsSequence() || list.size() != 4) {
+      d_.error(loc(list),
+               fmt::format("a quaternion names four coordinates, not {}",
+                           list.IsSequence() ? std::to_string(list.size()) : std::string("a single value")),
+               hint);
+      return;
+    }
+    bool ok = true;
+    for (int j = 0; j < 4; ++j) {
+      const YAML::Node& c = list[j];
+      if (!scalar(c, "a quaternion component")) {
+        ok = false;
+        continue;
+      }
+      const int idx = coordinate_index(s, c.Scalar());
+      if (idx < 0) {
+        d_.error(loc(c), fmt::format("'{}' is not a coordinate", c.Scalar()),
+                 "the quaternion's components are generalized coordinates: declare them under `coordinates:`");
+        ok = false;
+        continue;
+      }
+      auto [it, fresh] = quaternion_owner_.emplace(idx, b.name);
+      if (!fresh) {
+        d_.error(loc(c),
+                 fmt::format("coordinate '{}' is already a component of {}", c.Scalar(),
+                             it->second == b.name ? "this quaternion" : "the quaternion of body '" + it->second + "'"),
+                 "each quaternion needs four coordinates of its own");
+        ok = false;
+        continue;
+      }
+      qo.coordinate[j] = idx;
+    }
+    if (k.count("speeds")) {
+      const YAML::Node& sp = k["speeds"];
+      if (!sp.IsSequence() || sp.size() != 3) {
+        d_.error(loc(sp), "speeds must name the three body-axis angular-velocity components", hint);
+        ok = false;
+      } else {
+        for (int j = 0; j < 3; ++j)
+          if (scalar(sp[j], "a speed")) qo.speeds[j] = sp[j].Scalar(), qo.speed_locs[j] = loc(sp[j]);
+      }
+    } else {
+      for (int j = 0; j < 3; ++j) qo.speeds[j] = fmt::format("{}_w{}", b.name, j + 1), qo.speed_locs[j] = qo.loc;
+    }
+    for (int j = 0; j < 3; ++j)
+      if (!qo.speeds[j].empty()) ok = declare(qo.speeds[j], qo.speed_locs[j], "quasi-velocity") && ok;
+    if (ok) b.quaternion = qo;
+  }
+
+  // Each quaternion body's unit-norm row (a holonomic constraint, BODY_norm) and its three speeds
+  // omega_b = 2 G(e) e' (quasi-velocities, ahead of the model's own): the natural Maggi completion,
+  // whose block of a is 2 [e^T; G], orthogonal up to the factor 2 on |e| = 1 (parse/quaternion.hpp).
+  // True when the model has a quaternion body.
+  bool complete_quaternions(ModelSpec& s) {
+    bool any = false;
+    for (size_t bi = 0; bi < s.bodies.size(); ++bi) {
+      Body& b = s.bodies[bi];
+      if (!b.quaternion) continue;
+      if (!any) first_quaternion_body_ = static_cast<int>(bi);
+      any = true;
+      QuaternionOrientation& qo = *b.quaternion;
+      quaternion::Row4 e, ed;
+      std::array<std::string, 4> name;
+      for (int j = 0; j < 4; ++j) {
+        const Coordinate& c = s.coordinates[qo.coordinate[j]];
+        e[j] = c.q, ed[j] = c.qd, name[j] = c.name;
+      }
+      const GiNaC::ex norm = pow(e[0], 2) + pow(e[1], 2) + pow(e[2], 2) + pow(e[3], 2) - 1;
+      // a unit-norm row the model writes itself would be this one twice (dependent rows)
+      for (const auto& h : s.holonomic_constraints) {
+        const GiNaC::ex ratio = GiNaC::normal(h.expr.value / norm);
+        bool constant = !ratio.is_zero();
+        for (const auto& c : s.coordinates) constant = constant && !ratio.has(c.q);
+        if (constant && !ratio.has(s.t))
+          d_.error(h.expr.loc, fmt::format("body '{}' has a quaternion, whose unit-norm row is formed automatically", b.name),
+                   fmt::format("remove this constraint: {}_norm, e.e - 1 = 0, is already a holonomic row of the model",
+                               b.name));
+      }
+      HolonomicConstraint h;
+      h.name = b.name + "_norm";
+      if (!declare(h.name, qo.loc, "constraint")) continue;
+      h.expr.value = norm;
+      h.expr.text = fmt::format("{0}^2 + {1}^2 + {2}^2 + {3}^2 - 1", name[0], name[1], name[2], name[3]);
+      h.expr.loc = qo.loc;
+      qo.norm_row = static_cast<int>(s.holonomic_constraints.size());
+      s.holonomic_constraints.push_back(h);
+      const quaternion::Mat34 G = quaternion::G(e);
+      const auto w = quaternion::rate(G, ed);
+      qo.first_speed = static_cast<int>(s.quasi_velocities.size());
+      for (int i = 0; i < 3; ++i) {
+        QuasiVelocity qv;
+        qv.name = qo.speeds[i];
+        qv.expr.value = w[i];
+        std::string text;
+        for (int j = 0; j < 4; ++j) {
+          const bool minus = GiNaC::is_a<GiNaC::mul>(G[i][j]);  // -e_k
+          const std::string ek = minus ? GiNaC::ex_to<GiNaC::symbol>(G[i][j].op(0)).get_name()
+                                       : GiNaC::ex_to<GiNaC::symbol>(G[i][j]).get_name();
+          text += fmt::format("{}{}*{}'", minus ? (j ? " - " : "-") : (j ? " + " : ""), ek, name[j]);
+        }
+        qv.expr.text = "2*(" + text + ")";
+        qv.expr.loc = qo.speed_locs[i];
+        qv.sym = GiNaC::symbol(qv.name);
+        s.quasi_velocities.push_back(qv);
+      }
+    }
+    return any;
   }
 
   void forces(const YAML::Node& list, const ModelSpec& s, std::vector<PointForce>& out) {
@@ -957,6 +1094,8 @@ class ModelParser {
   std::map<std::string, SourceLoc> declared_;
   std::map<std::string, SourceLoc> key_locs_;
   std::map<std::string, SourceLoc> item_locs_;  // keys of the mapping item being read
+  std::map<int, std::string> quaternion_owner_;  // coordinate index -> the body whose quaternion it is in
+  int first_quaternion_body_ = -1;
 };
 
 }  // namespace

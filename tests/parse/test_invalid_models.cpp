@@ -43,6 +43,15 @@ const Expected kCases[] = {
     {"malformed_nan_default.yaml", 4, 17, "default value of parameter 'm' is not a constant"},
     {"malformed_macro_name.yaml", 4, 30, "parameter 'M_PI' is a reserved word"},
     {"malformed_library_model_name.yaml", 2, 7, "model name 'exit' is a function or type of the C library"},
+    // quaternion orientation (issue 16)
+    {"malformed_quaternion_size.yaml", 6, 32, "a quaternion names four coordinates, not 3"},
+    {"malformed_quaternion_not_coordinate.yaml", 7, 45, "'k' is not a coordinate"},
+    {"malformed_quaternion_reused.yaml", 8, 37, "'e1' is already a component of the quaternion of body 'a'"},
+    {"malformed_quaternion_norm_written.yaml", 8, 5, "whose unit-norm row is formed automatically"},
+    {"malformed_quaternion_dependent.yaml", 7, 1, "a model with a quaternion body cannot use `dependent:`"},
+    {"malformed_quaternion_speed_name.yaml", 8, 3, "duplicate name 'b_w1'"},
+    {"malformed_quaternion_rates.yaml", 9, 6, "quasi-velocity 'v' leaves the matrix a singular"},
+    {"malformed_quaternion_count.yaml", 7, 1, "(3 formed for the quaternion bodies, 1 given), but n - m = 6 - 1 = 5"},
 };
 }  // namespace
 

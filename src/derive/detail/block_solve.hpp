@@ -30,6 +30,18 @@ struct BlockPlan {
   // eliminated pivots that depend on q or t (each is divided by: a singular set of its own).
   std::vector<int> eliminated;
   std::vector<std::vector<GiNaC::ex>> config_pivots;
+  std::vector<std::string> known;  // per block: KnownBlock::what when its inverse was given, else empty
+};
+
+// A diagonal block of a whose inverse the model knows in closed form: a quaternion body's unit-norm
+// row and its three angular-velocity rows, 2 [e^T; G(e)] in the columns of e, whose inverse on
+// |e| = 1 is [e, G^T] / 2 (parse/quaternion.hpp). It is taken as it is, dividing by nothing, where
+// the adjugate would divide by det = 16 |e|^8 and expand 3 x 3 minors of a dense block.
+struct KnownBlock {
+  std::vector<int> rows, cols;  // rows and columns of a
+  GiNaC::matrix inverse;        // inverse(i, j): column cols[i] from row rows[j]
+  GiNaC::ex det;                // its determinant where the inverse holds (16 on |e| = 1)
+  std::string what;             // for the strategy, e.g. "quaternion of ball"
 };
 
 enum class PlanFailure { none, structurally_singular, singular_block };
@@ -47,7 +59,9 @@ inline constexpr int kMaxClosedFormBlock = 4;
 using Define = std::function<GiNaC::ex(const std::string& name, const GiNaC::ex& rhs)>;
 
 // config_syms: q and t, to tell pivots that depend on the configuration from parameters.
-PlanResult plan_blocks(const GiNaC::matrix& a, const Define& define, const GiNaC::lst& config_syms);
+// known: blocks whose inverse is given; used when a diagonal block has exactly their rows and columns.
+PlanResult plan_blocks(const GiNaC::matrix& a, const Define& define, const GiNaC::lst& config_syms,
+                       const std::vector<KnownBlock>& known = {});
 
 // z = a^{-1} r (n values)
 std::vector<GiNaC::ex> solve(const GiNaC::matrix& a, const BlockPlan& plan, const std::vector<GiNaC::ex>& r,

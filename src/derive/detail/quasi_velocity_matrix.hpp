@@ -2,6 +2,7 @@
 #include <optional>
 
 #include "derive/detail/assemble.hpp"
+#include "derive/detail/block_solve.hpp"
 #include "derive/detail/steps.hpp"
 
 namespace maggi::detail {
@@ -18,6 +19,7 @@ struct QuasiVelocityMatrix {
   bool hadamard = false;
   std::vector<int> dependent;
   std::vector<SingularSet> singular;
+  std::vector<KnownBlock> known_blocks;  // the quaternion bodies' blocks of a (Completion::quasi_velocities)
 };
 
 // `constraints` are the assembled rows (detail::assemble), in order.
