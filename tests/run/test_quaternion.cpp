@@ -14,6 +14,7 @@
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -145,10 +146,11 @@ TEST_CASE("free rigid body: quaternion and 3-1-3 angles agree along a trajectory
   INFO("max |w_quat - w_euler| " << dw << ", max |R_quat - R_euler| " << dR << ", min |sin(theta)| " << min_sin);
   REQUIRE(min_sin > 0.5);  // away from gimbal lock throughout
   // Two independent integrations at rtol 1e-12 of a motion with |w| ~ 2 over 20 time units (~6
-  // turns): each has a global error of ~1e-11 (errors grow linearly, the motion is integrable);
-  // 1e-9 is two orders of margin, and a wrong convention (a transposed G, a sign) would give O(1).
-  CHECK(dw < 1e-9);
-  CHECK(dR < 1e-9);
+  // turns): each has a global error of order 1e-13..1e-12 (errors grow linearly, the motion is
+  // integrable; measured 2.7e-13 for w, 9.1e-13 for R); 1e-10 leaves two orders of margin for
+  // other compilers, and a wrong convention (a transposed G, a sign) would give O(1).
+  CHECK(dw < 1e-10);
+  CHECK(dR < 1e-10);
 }
 
 TEST_CASE("free rigid body through theta = 0: the angles fail, the quaternion stays finite and conservative",
@@ -196,11 +198,12 @@ TEST_CASE("free rigid body through theta = 0: the angles fail, the quaternion st
   CHECK(finite);
   CHECK(min_sin < 0.05);   // it goes through the Euler angles' singular set (and starts on it)
   CHECK(near_lock >= 20);  // ~32 half turns in 50 time units
-  // dopri5 at rtol 1e-12 over 50 time units (~16 turns): rounding-level per step, ~1e-11 overall
-  // (measured in the report); 1e-9 relative leaves margin, an error in the equations gives O(1).
-  CHECK(dT < 1e-9);
-  CHECK(dL < 1e-9);
-  CHECK(dnorm < 1e-9);
+  // dopri5 at rtol 1e-12 over 50 time units (~16 turns), 5.3 k steps: measured 2.5e-14 (energy),
+  // 2.1e-13 (momentum), 1.2e-12 (norm); 1e-10 leaves two orders of margin, an error in the
+  // equations (or a NaN from the angles' singular set) gives O(1).
+  CHECK(dT < 1e-10);
+  CHECK(dL < 1e-10);
+  CHECK(dnorm < 1e-10);
 }
 
 TEST_CASE("free rigid body: the unit norm is a holonomic row; free drift, Baumgarte and projection", "[quaternion]") {
@@ -213,23 +216,24 @@ TEST_CASE("free rigid body: the unit norm is a holonomic row; free drift, Baumga
     const RunStats st = integrate(pb, tight(s, 1e-6), tr);
     return std::pair{residual_maxima(pb, tr), st};
   };
-  const auto [free, free_st] = run(Stabilization::none);
+  const auto [drift, drift_st] = run(Stabilization::none);
   const auto [proj, proj_st] = run(Stabilization::projection);
   const auto [baum, baum_st] = run(Stabilization::baumgarte);
-  INFO("max |e.e - 1|: free " << free.position << ", projected " << proj.position << ", Baumgarte "
+  INFO("max |e.e - 1|: free " << drift.position << ", projected " << proj.position << ", Baumgarte "
                               << baum.position << "; projections " << proj_st.projections);
   // e.e' = 0 holds exactly for q' = [e, G^T]/2 [0; w] (G e = 0), so |e| drifts only by the
   // integrator's truncation error: visible at rtol 1e-6 over 200 time units, and bounded
-  CHECK(free.position > 1e-10);
-  CHECK(free.position < 1e-4);
+  // (measured: free 1.3e-5, projected 8.9e-16 with 1657 projections, Baumgarte 3.6e-7)
+  CHECK(drift.position > 1e-10);
+  CHECK(drift.position < 1e-4);
   // the projection onto e.e = 1 after every step: rounding level
   CHECK(proj_st.projections > 0);
   CHECK(proj.position < 1e-13);
-  CHECK(proj.position * 100 < free.position);
+  CHECK(proj.position * 100 < drift.position);
   // Baumgarte's terms pull it back
-  CHECK(baum.position < free.position);
+  CHECK(baum.position < drift.position);
   // the velocity row e.e' = 0 holds by construction in the Maggi layout
-  for (const auto* r : {&free, &proj, &baum}) CHECK(r->velocity < 1e-12);
+  for (const auto* r : {&drift, &proj, &baum}) CHECK(r->velocity < 1e-12);
 }
 
 TEST_CASE("rolling ball (quaternion): rhs against Newton-Euler and against chaplygin_ball at matched states",
@@ -282,12 +286,14 @@ TEST_CASE("rolling ball (quaternion): rhs against Newton-Euler and against chapl
   INFO("max relative |w'_maggi - w'_newton_euler| " << worst_ne << ", |w'_maggi - w'_chaplygin_ball| " << worst_ch
                                                     << ", kinematics " << worst_kin);
   // Newton-Euler and the kinematics: a 3 x 3 solve and a few products in both, rounding level
-  // (1e-13 relative to |w|^2, a few hundred roundings of O(1) terms)
+  // (measured 4.4e-16 and 8.5e-17 relative to |w|^2 and |w|; 1e-13 and 1e-14 allow a few hundred
+  // roundings of O(1) terms)
   CHECK(worst_ne < 1e-13);
   CHECK(worst_kin < 1e-14);
   // chaplygin_ball's angle accelerations divide by cos(theta) >= cos(1.2) = 0.36 and are mapped back
-  // through the rates: a few more roundings, amplified by up to 1/cos^2(theta) ~ 8
-  CHECK(worst_ch < 1e-12);
+  // through the rates: a few more roundings, amplified by up to 1/cos^2(theta) ~ 8 (measured
+  // 3.9e-16); the issue's rhs-agreement bound for the same system written two ways is 1e-13
+  CHECK(worst_ch < 1e-13);
 }
 
 TEST_CASE("rolling_ball_tumble: from chaplygin_ball's gimbal lock, energy and K about the contact are conserved",
@@ -329,11 +335,14 @@ TEST_CASE("rolling_ball_tumble: from chaplygin_ball's gimbal lock, energy and K 
   CHECK(min_cos < 1e-6);  // starts in the lock (R31 = -1 to rounding: cos = sqrt(1 - R31^2) ~ 1e-8)
   CHECK(near_lock >= 3);   // and comes back near it
   CHECK(path > 1);         // it rolls, it does not spin in place
-  // dopri5 at the scene's rtol 1e-12 over 20 time units: ~1e-12 per unit time (measured in the scene)
+  // dopri5 at the scene's rtol 1e-12 over 20 time units, 4.7 k steps: measured 1.4e-12 (energy),
+  // 1.1e-12 (K), 1.7e-13 (K_z), 1.3e-12 (|e|); 1e-10 leaves two orders of margin
   CHECK(dT < 1e-10);
   CHECK(dK < 1e-10);
   CHECK(dJellett < 1e-10);
-  CHECK(dcsv < 1e-13);
+  // The header's T is formed from q' = kinematics(x), whose omega_b = 2 G e' is |e|^2 times the state's
+  // (exact on |e| = 1), so the two T differ by ~2 ||e|^2 - 1| relative: the position residual's.
+  CHECK(dcsv < 1e-13 + 3 * res.position);
   CHECK(res.position < 1e-10);  // |e| = 1
   CHECK(res.velocity < 1e-12);  // rolling and norm rows hold by construction (q' from the speeds)
 }
