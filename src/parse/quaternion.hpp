@@ -50,7 +50,8 @@ inline std::array<std::array<GiNaC::ex, 3>, 3> R(const Row4& e) {
 // 2 M(e) ed for M = E or G: an angular velocity from the rates ed.
 inline std::array<GiNaC::ex, 3> rate(const Mat34& M, const Row4& ed) {
   std::array<GiNaC::ex, 3> w;
-  for (int i = 0; i < 3; ++i) w[i] = 2 * (M[i][0] * ed[0] + M[i][1] * ed[1] + M[i][2] * ed[2] + M[i][3] * ed[3]);
+  for (int i = 0; i < 3; ++i)
+    w[i] = 2 * (M[i][0] * ed[0] + M[i][1] * ed[1] + M[i][2] * ed[2] + M[i][3] * ed[3]);
   return w;
 }
 

@@ -3,10 +3,8 @@
 // rotation of the same unit quaternion, R' R^T = [omega]x and R^T R' = [omega_b]x along an
 // admissible velocity (e.e' = 0), the quasi-velocity rows are omega_b, the norm row is a
 // holonomic constraint, and the block [2 e^T; 2 G] of a times the inverse the solve uses is 1.
-#include <catch2/catch.hpp>
-
 #include <Eigen/Geometry>
-
+#include <catch2/catch.hpp>
 #include <random>
 
 #include "derive/derive.hpp"
@@ -18,7 +16,9 @@ using namespace GiNaC;
 
 namespace {
 
-double value(const ex& e, const exmap& at) { return ex_to<numeric>(e.subs(at).evalf()).to_double(); }
+double value(const ex& e, const exmap& at) {
+  return ex_to<numeric>(e.subs(at).evalf()).to_double();
+}
 
 maggi::ModelSpec load(const std::string& file) {
   maggi::Diagnostics d;
@@ -30,7 +30,8 @@ maggi::ModelSpec load(const std::string& file) {
 
 }  // namespace
 
-TEST_CASE("quaternion kinematics: R is Eigen's, R' R^T = [omega]x, R^T R' = [omega_b]x", "[assemble][quaternion]") {
+TEST_CASE("quaternion kinematics: R is Eigen's, R' R^T = [omega]x, R^T R' = [omega_b]x",
+          "[assemble][quaternion]") {
   const auto spec = load("rigid_body_quaternion.yaml");
   REQUIRE(spec.bodies.size() == 1);
   const auto& b = spec.bodies[0];

@@ -9,12 +9,10 @@
 //    written here (the angular momentum about the contact point), against chaplygin_ball.yaml (the
 //    same system in Z-Y-X angles) at matched states, and along models/scenes/rolling_ball_tumble.yaml,
 //    which starts in chaplygin_ball's gimbal lock.
-#include <catch2/catch.hpp>
-
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
 
@@ -49,7 +47,9 @@ std::vector<double> rhs(const CompiledModel& m, const std::vector<double>& x) {
   return out;
 }
 
-Quaterniond quat(const double* e) { return Quaterniond(e[0], e[1], e[2], e[3]); }
+Quaterniond quat(const double* e) {
+  return Quaterniond(e[0], e[1], e[2], e[3]);
+}
 
 // R = Rz(psi) Rx(theta) Rz(phi), the 3-1-3 angles of rigid_body_euler.yaml
 Quaterniond euler313(double psi, double theta, double phi) {
@@ -143,7 +143,8 @@ TEST_CASE("free rigid body: quaternion and 3-1-3 angles agree along a trajectory
     dR = std::max(dR, (Rq - Re).cwiseAbs().maxCoeff());
     min_sin = std::min(min_sin, std::abs(std::sin(xe[1])));
   }
-  INFO("max |w_quat - w_euler| " << dw << ", max |R_quat - R_euler| " << dR << ", min |sin(theta)| " << min_sin);
+  INFO("max |w_quat - w_euler| " << dw << ", max |R_quat - R_euler| " << dR << ", min |sin(theta)| "
+                                 << min_sin);
   REQUIRE(min_sin > 0.5);  // away from gimbal lock throughout
   // Two independent integrations at rtol 1e-12 of a motion with |w| ~ 2 over 20 time units (~6
   // turns): each has a global error of order 1e-13..1e-12 (errors grow linearly, the motion is
@@ -193,8 +194,9 @@ TEST_CASE("free rigid body through theta = 0: the angles fail, the quaternion st
     min_sin = std::min(min_sin, s);
     if (s < 0.05) ++near_lock;
   }
-  INFO(st.steps << " steps; relative drift: energy " << dT << ", angular momentum " << dL << "; max ||e| - 1| "
-                << dnorm << "; min |sin(theta)| " << min_sin << " (" << near_lock << " outputs below 0.05)");
+  INFO(st.steps << " steps; relative drift: energy " << dT << ", angular momentum " << dL
+                << "; max ||e| - 1| " << dnorm << "; min |sin(theta)| " << min_sin << " (" << near_lock
+                << " outputs below 0.05)");
   CHECK(finite);
   CHECK(min_sin < 0.05);   // it goes through the Euler angles' singular set (and starts on it)
   CHECK(near_lock >= 20);  // ~32 half turns in 50 time units
@@ -206,7 +208,8 @@ TEST_CASE("free rigid body through theta = 0: the angles fail, the quaternion st
   CHECK(dnorm < 1e-10);
 }
 
-TEST_CASE("free rigid body: the unit norm is a holonomic row; free drift, Baumgarte and projection", "[quaternion]") {
+TEST_CASE("free rigid body: the unit norm is a holonomic row; free drift, Baumgarte and projection",
+          "[quaternion]") {
   const auto Q = emitted_model(kQuat);
   REQUIRE(Q->n_holonomic == 1);
   const Problem pb = problem(Q, {1, 0, 0, 0, 2.0, 0.05, 0.05}, 200, 0.5);
@@ -240,8 +243,7 @@ TEST_CASE("rolling ball (quaternion): rhs against Newton-Euler and against chapl
           "[quaternion]") {
   const auto B = emitted_model(kBall);
   const auto C = emitted_model(kChaplygin);
-  REQUIRE(B->state_names ==
-          std::vector<std::string>{"x", "y", "e0", "e1", "e2", "e3", "w1", "w2", "w3"});
+  REQUIRE(B->state_names == std::vector<std::string>{"x", "y", "e0", "e1", "e2", "e3", "w1", "w2", "w3"});
   REQUIRE(C->state_names ==
           std::vector<std::string>{"x", "y", "psi", "theta", "phi", "yaw_rate", "pitch_rate", "roll_rate"});
   CHECK(B->n_pivots == 0);
@@ -275,16 +277,17 @@ TEST_CASE("rolling ball (quaternion): rhs against Newton-Euler and against chapl
     // chaplygin_ball at the same state: its angle accelerations give w_b' by differentiating wb above
     const std::vector<double> fc = rhs(*C, {x, y, psi, theta, phi, dpsi, dtheta, dphi});
     const double ddpsi = fc[5], ddtheta = fc[6], ddphi = fc[7];
-    const Vector3d wd_c(ddphi - ddpsi * st - dpsi * ct * dtheta,
-                        ddtheta * cf - dtheta * sf * dphi + ddpsi * ct * sf - dpsi * st * dtheta * sf +
-                            dpsi * ct * cf * dphi,
-                        -ddtheta * sf - dtheta * cf * dphi + ddpsi * ct * cf - dpsi * st * dtheta * cf -
-                            dpsi * ct * sf * dphi);
+    const Vector3d wd_c(
+        ddphi - ddpsi * st - dpsi * ct * dtheta,
+        ddtheta * cf - dtheta * sf * dphi + ddpsi * ct * sf - dpsi * st * dtheta * sf + dpsi * ct * cf * dphi,
+        -ddtheta * sf - dtheta * cf * dphi + ddpsi * ct * cf - dpsi * st * dtheta * cf -
+            dpsi * ct * sf * dphi);
     for (int i = 0; i < 3; ++i) worst_ch = std::max(worst_ch, std::abs(fb[6 + i] - wd_c[i]) / scale);
-    worst_ch = std::max({worst_ch, std::abs(fb[0] - fc[0]) / (1 + wb.norm()), std::abs(fb[1] - fc[1]) / (1 + wb.norm())});
+    worst_ch = std::max(
+        {worst_ch, std::abs(fb[0] - fc[0]) / (1 + wb.norm()), std::abs(fb[1] - fc[1]) / (1 + wb.norm())});
   }
-  INFO("max relative |w'_maggi - w'_newton_euler| " << worst_ne << ", |w'_maggi - w'_chaplygin_ball| " << worst_ch
-                                                    << ", kinematics " << worst_kin);
+  INFO("max relative |w'_maggi - w'_newton_euler| " << worst_ne << ", |w'_maggi - w'_chaplygin_ball| "
+                                                    << worst_ch << ", kinematics " << worst_kin);
   // Newton-Euler and the kinematics: a 3 x 3 solve and a few products in both, rounding level
   // (measured 4.4e-16 and 8.5e-17 relative to |w|^2 and |w|; 1e-13 and 1e-14 allow a few hundred
   // roundings of O(1) terms)
@@ -296,13 +299,16 @@ TEST_CASE("rolling ball (quaternion): rhs against Newton-Euler and against chapl
   CHECK(worst_ch < 1e-13);
 }
 
-TEST_CASE("rolling_ball_tumble: from chaplygin_ball's gimbal lock, energy and K about the contact are conserved",
-          "[quaternion]") {
+TEST_CASE(
+    "rolling_ball_tumble: from chaplygin_ball's gimbal lock, energy and K about the contact are conserved",
+    "[quaternion]") {
   const auto B = emitted_model(kBall);
   Scene sc;
   const Problem pb = bound_scene("models/scenes/rolling_ball_tumble.yaml", B, &sc);
-  const double m = pb.p[std::size_t(B->index_of_parameter("m"))], r = pb.p[std::size_t(B->index_of_parameter("r"))];
-  const Vector3d J(pb.p[std::size_t(B->index_of_parameter("A"))], pb.p[std::size_t(B->index_of_parameter("B"))],
+  const double m = pb.p[std::size_t(B->index_of_parameter("m"))],
+               r = pb.p[std::size_t(B->index_of_parameter("r"))];
+  const Vector3d J(pb.p[std::size_t(B->index_of_parameter("A"))],
+                   pb.p[std::size_t(B->index_of_parameter("B"))],
                    pb.p[std::size_t(B->index_of_parameter("C"))]);
   Trajectory<double> tr;
   const RunStats st = integrate(pb, RunSettings::from(sc), tr);
@@ -329,12 +335,12 @@ TEST_CASE("rolling_ball_tumble: from chaplygin_ball's gimbal lock, energy and K 
   }
   const ResidualMaxima res = residual_maxima(pb, tr);
   INFO(st.steps << " steps, " << st.rhs_evals << " rhs; relative drift: energy " << dT << ", K " << dK
-                << ", K_z (Jellett) " << dJellett << "; |T_header - T_newton_euler| " << dcsv << "; min |cos(theta)| "
-                << min_cos << " (" << near_lock << " outputs below 0.1); path " << path << "; residuals: position "
-                << res.position << ", velocity " << res.velocity);
+                << ", K_z (Jellett) " << dJellett << "; |T_header - T_newton_euler| " << dcsv
+                << "; min |cos(theta)| " << min_cos << " (" << near_lock << " outputs below 0.1); path "
+                << path << "; residuals: position " << res.position << ", velocity " << res.velocity);
   CHECK(min_cos < 1e-6);  // starts in the lock (R31 = -1 to rounding: cos = sqrt(1 - R31^2) ~ 1e-8)
-  CHECK(near_lock >= 3);   // and comes back near it
-  CHECK(path > 1);         // it rolls, it does not spin in place
+  CHECK(near_lock >= 3);  // and comes back near it
+  CHECK(path > 1);        // it rolls, it does not spin in place
   // dopri5 at the scene's rtol 1e-12 over 20 time units, 4.7 k steps: measured 1.4e-12 (energy),
   // 1.1e-12 (K), 1.7e-13 (K_z), 1.3e-12 (|e|); 1e-10 leaves two orders of margin
   CHECK(dT < 1e-10);
