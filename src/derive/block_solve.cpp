@@ -344,7 +344,9 @@ std::string describe(const BlockPlan& plan, const GiNaC::lst& config_syms) {
   for (const auto& k : plan.known)
     if (!k.empty()) known += (known.empty() ? "" : ", ") + k;
   if (!known.empty())
-    s += fmt::format("the 4x4 block{} of {} inverted as [e, G^T]/2 (orthogonal on |e| = 1); ",
+    // plain words: the strategy is also printed into the LaTeX document
+    s += fmt::format("the 4x4 block{} of {} inverted as the transpose over 4 (twice an orthogonal matrix at "
+                     "unit norm); ",
                      known.find(',') == std::string::npos ? "" : "s", known);
   if (divisions == 0 && config_pivots == 0)
     s += "no pivot depends on q or t (no division by a function of the configuration)";

@@ -101,7 +101,7 @@ TEST_CASE("quaternion completion: the norm row, three speeds, and a block of a i
   // no singular set: the solve of a divides by nothing that depends on q
   CHECK(sys->singular.empty());
   INFO(sys->strategy);
-  CHECK(sys->strategy.find("quaternion of ball inverted as [e, G^T]/2") != std::string::npos);
+  CHECK(sys->strategy.find("the quaternion of ball inverted as the transpose over 4") != std::string::npos);
   CHECK(sys->strategy.find("no pivot depends on q or t") != std::string::npos);
   // a = 2 [e^T; G] in the quaternion's columns; [e, G^T]/2 is its inverse at |e| = 1 (and only there)
   {
