@@ -51,6 +51,15 @@ const Expected kCases[] = {
     {"malformed_wheel_flat_at_reference.yaml", 16, 39, "the axle is along the ground normal at the reference"},
     {"malformed_closure_unknown_point.yaml", 10, 21, "unknown point 'Q'"},
     {"malformed_yaml_depth.yaml", 5, 1218, "the YAML nests deeper than 500 levels (yaml-cpp's limit)"},
+    // quaternion orientation (issue 16)
+    {"malformed_quaternion_size.yaml", 6, 32, "a quaternion names four coordinates, not 3"},
+    {"malformed_quaternion_not_coordinate.yaml", 7, 45, "'k' is not a coordinate"},
+    {"malformed_quaternion_reused.yaml", 8, 37, "'e1' is already a component of the quaternion of body 'a'"},
+    {"malformed_quaternion_norm_written.yaml", 8, 5, "whose unit-norm row is formed automatically"},
+    {"malformed_quaternion_dependent.yaml", 7, 1, "a model with a quaternion body cannot use `dependent:`"},
+    {"malformed_quaternion_speed_name.yaml", 8, 3, "duplicate name 'b_w1'"},
+    {"malformed_quaternion_rates.yaml", 9, 6, "quasi-velocity 'v' leaves the matrix a singular"},
+    {"malformed_quaternion_count.yaml", 7, 1, "(3 formed for the quaternion bodies, 1 given), but n - m = 6 - 1 = 5"},
 };
 }  // namespace
 
