@@ -44,6 +44,9 @@ class RankProbe {
       for (const auto& sy : point_syms) pt[sy] = dist(rng);
   }
   int rank(const std::vector<std::vector<ex>>& rows, int n) {
+    // an empty matrix (no constraint rows, no coordinates) has rank 0; Eigen's LU of it reads the
+    // largest column sum of no columns (an assertion, undefined behaviour under NDEBUG)
+    if (rows.empty() || n == 0) return 0;
     int best = 0;
     for (int trial = 0; trial < kTrials; ++trial) {
       Eigen::MatrixXd M(rows.size(), n);
