@@ -22,6 +22,12 @@
 
 namespace maggi::run {
 
+std::string describe(const RunSettings& rs) {
+  if (rs.step > 0) return fmt::format("{}, fixed step <= {:g}", name_of(rs.method), rs.step);
+  const char* how = rs.method == Method::rkf78 ? "steps onto each output time" : "dense output";
+  return fmt::format("{}, rtol {:g}, atol {:g} ({})", name_of(rs.method), rs.rtol, rs.atol, how);
+}
+
 namespace odeint = boost::numeric::odeint;
 namespace ublas = boost::numeric::ublas;
 

@@ -4,6 +4,7 @@
 #pragma once
 #include <functional>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "run/scene.hpp"
@@ -39,6 +40,9 @@ struct RunSettings {
     return r;
   }
 };
+
+// How a run steps, for the CSV header and the summary ("dopri5, rtol 1e-08, atol 1e-11 (dense output)").
+std::string describe(const RunSettings& rs);
 
 struct RunStats {
   long steps = 0;           // accepted steps

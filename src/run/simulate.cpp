@@ -16,16 +16,6 @@
 
 namespace maggi::run {
 
-namespace {
-
-std::string describe(const RunSettings& rs) {
-  if (rs.step > 0) return fmt::format("{}, fixed step <= {:g}", name_of(rs.method), rs.step);
-  const char* how = rs.method == Method::rkf78 ? "steps onto each output time" : "dense output";
-  return fmt::format("{}, rtol {:g}, atol {:g} ({})", name_of(rs.method), rs.rtol, rs.atol, how);
-}
-
-}  // namespace
-
 int simulate_main(int argc, char** argv) {
   CLI::App app{"Integrate a scene: compile the model's emitted header, run it, write CSV and a plot",
                argc > 0 ? argv[0] : "simulate"};

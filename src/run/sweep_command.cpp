@@ -23,12 +23,6 @@ namespace maggi::run {
 
 namespace {
 
-std::string describe(const RunSettings& rs) {
-  if (rs.step > 0) return fmt::format("{}, fixed step <= {:g}", name_of(rs.method), rs.step);
-  const char* how = rs.method == Method::rkf78 ? "steps onto each output time" : "dense output";
-  return fmt::format("{}, rtol {:g}, atol {:g} ({})", name_of(rs.method), rs.rtol, rs.atol, how);
-}
-
 std::string duration_text(double s) {
   if (!std::isfinite(s)) return "?";
   const long t = long(std::lround(s));
