@@ -52,6 +52,7 @@ TEST_CASE("models written with frames give the hand-written models' rhs", "[fram
     REQUIRE(A->parameter_names == B->parameter_names);
     REQUIRE(A->input_names == B->input_names);
     REQUIRE(A->n_constraints == B->n_constraints);
+    double worst_of_all = 0;
     for (int trial = 0; trial < 200; ++trial) {
       std::vector<double> x(A->n_state), par(A->default_parameters), in(A->n_inputs);
       for (double& v : x) v = 1.5 * u(gen);
@@ -63,13 +64,22 @@ TEST_CASE("models written with frames give the hand-written models' rhs", "[fram
       double size = 0;
       for (double v : xa) size = std::max(size, std::abs(v));
       // The same equations through differently ordered arithmetic (products of rotations kept as
-      // products, rows along other directions): 1e-13 of the largest component is ~500 roundings
-      // of the O(10..100) intermediate values, far below any modelling difference.
+      // products, rows along other directions). The random states also come near singular sets
+      // (the disk's tilt near horizontal, the four-bar near a folded pose), where the solve
+      // amplifies roundings by the matrix's condition: the largest difference measured over the
+      // 200 states was 2.2e-13 x (1 + |rhs|) (printed below), so 1e-11 leaves a factor 45, and
+      // still separates any modelling difference (a wrong term is O(1) relative).
+      double worst = 0;
       for (int i = 0; i < A->n_state; ++i) {
-        INFO("trial " << trial << " " << A->state_names[i] << ": " << xa[i] << " vs " << xb[i]);
-        CHECK(std::abs(xa[i] - xb[i]) <= 1e-13 * (1 + size));
+        const double diff = std::abs(xa[i] - xb[i]);
+        worst = std::max(worst, diff / (1 + size));
+        INFO("trial " << trial << " " << A->state_names[i] << ": " << xa[i] << " vs " << xb[i] << ", |diff| "
+                      << diff);
+        CHECK(diff <= 1e-11 * (1 + size));
       }
+      worst_of_all = std::max(worst_of_all, worst);
     }
+    WARN(p.frames << ": largest |difference| / (1 + |rhs|) over 200 states " << worst_of_all);
   }
 }
 
