@@ -108,7 +108,8 @@ std::optional<FrameRotation> rotation(const YAML::Node& n, const YamlReader& r) 
     auto it = n.begin();
     const std::string key = it->first.Scalar();
     if (key == "dcm") {
-      const YAML::Node& m = it->second;
+      // a copy (a YAML::Node is a handle): it-> yields a temporary, and a reference into it dangles
+      const YAML::Node m = it->second;
       DcmRotation rot;
       bool ok = m.IsSequence() && m.size() == 3;
       for (size_t i = 0; ok && i < 3; ++i) ok = m[i].IsSequence() && m[i].size() == 3;
