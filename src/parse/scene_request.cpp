@@ -14,11 +14,7 @@ namespace maggi {
 
 namespace {
 
-SourceLoc at(const std::string& path, const YAML::Node& n) {
-  const YAML::Mark m = n.Mark();
-  if (m.line < 0) return {path, 0, 0};
-  return {path, m.line + 1, m.column + 1};
-}
+SourceLoc at(const std::string& path, const YAML::Node& n) { return detail::yaml_loc(path, n); }
 
 // yaml-cpp keeps both entries of a repeated key (lookups see the first): the second is an error,
 // in every mapping of the scene, as in model files.

@@ -200,11 +200,7 @@ class SceneReader {
   }
 
  private:
-  SourceLoc at(const YAML::Node& n) const {
-    const YAML::Mark m = n.Mark();
-    if (m.line < 0) return {path_, 0, 0};
-    return {path_, m.line + 1, m.column + 1};
-  }
+  SourceLoc at(const YAML::Node& n) const { return detail::yaml_loc(path_, n); }
   void error(SourceLoc where, std::string msg, std::string hint) {
     diags_.error(std::move(where), std::move(msg), std::move(hint));
   }

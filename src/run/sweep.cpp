@@ -15,6 +15,7 @@
 #include <numeric>
 #include <thread>
 
+#include "parse/detail/yaml_message.hpp"
 #include "run/report.hpp"
 #include "run/time_function.hpp"
 
@@ -123,11 +124,7 @@ class SweepReader {
   }
 
  private:
-  SourceLoc at(const YAML::Node& n) const {
-    const YAML::Mark m = n.Mark();
-    if (m.line < 0) return {path_, 0, 0};
-    return {path_, m.line + 1, m.column + 1};
-  }
+  SourceLoc at(const YAML::Node& n) const { return detail::yaml_loc(path_, n); }
   void error(SourceLoc where, std::string msg, std::string hint) {
     diags_.error(std::move(where), std::move(msg), std::move(hint));
   }

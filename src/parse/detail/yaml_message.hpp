@@ -1,10 +1,13 @@
-// The text of a yaml-cpp parse error for a diagnostic. yaml-cpp 0.7 reports nesting deeper than
+// A yaml-cpp node's location, and the text of a yaml-cpp parse error, for a diagnostic. yaml-cpp 0.7 reports nesting deeper than
 // its depth guard as "bad file", which sends a user looking for a missing or unreadable file.
 #pragma once
 #include <string>
 #include <utility>
 
 #include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include "diag/diagnostics.hpp"
 #include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/exceptions.h>
 
@@ -17,6 +20,13 @@ inline std::pair<std::string, std::string> yaml_error(const YAML::ParserExceptio
     return {fmt::format("the YAML nests deeper than {} levels (yaml-cpp's limit) here", deep->depth()),
             "no model or scene needs more than a few levels of [ ] or { } or indentation: close the open brackets"};
   return {syntax + e.msg, hint};
+}
+
+// Where a node stands in `path`, 1-based; 0:0 for a node yaml-cpp made up (a missing key's).
+inline SourceLoc yaml_loc(const std::string& path, const YAML::Node& n) {
+  const YAML::Mark m = n.Mark();
+  if (m.line < 0) return {path, 0, 0};
+  return {path, m.line + 1, m.column + 1};
 }
 
 }  // namespace maggi::detail
