@@ -28,7 +28,7 @@ while [ $# -gt 0 ]; do
   esac
 done
 scenes=("$@")
-[ ${#scenes[@]} -gt 0 ] || scenes=(models/scenes/sled_free.yaml bench/first_result/scenes/ntrailer_N8.yaml bench/first_result/scenes/ntrailer_N32.yaml)
+[ ${#scenes[@]} -gt 0 ] || scenes=(models/scenes/sled_free.yaml bench/first_result/scenes/ntrailer_N8.yaml bench/first_result/scenes/ntrailer_N16.yaml bench/first_result/scenes/ntrailer_N32.yaml)
 cmake --build "$build" --target maggi-gen --parallel 2 >/dev/null
 export FR_COMMIT FR_CXX
 FR_COMMIT=$(git rev-parse --short HEAD 2>/dev/null || echo unknown)$(git diff --quiet HEAD 2>/dev/null || echo +dirty)
