@@ -1,5 +1,6 @@
 # A tractor pulling 16 on-axle-hitched trailers (models/ntrailer/ntrailer_N16.yaml, rhs 6291 ops,
-# the issue's "model with rhs ~5k ops"): a constant driving force and a slowly alternating steering torque, from rest but for the forward speed.
+# the issue's "model with rhs ~5k ops"): a constant driving force and a slowly alternating
+# steering torque, from rest but for the forward speed.
 # The scene of the time-to-first-result benchmark (bench/first_result/run.sh); kept here, not in
 # models/scenes/, because the suite compiles every shipped scene with its full model.
 description: n-trailer N = 16, driven and steered
