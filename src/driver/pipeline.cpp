@@ -86,6 +86,16 @@ std::string json_string(const std::string& v) {
 }
 
 // Each singular set with its full expression (the summary and the header state the short form).
+// The operations of reactions that the header spells out: its own only when it shares a split
+// rhs's part functions (emit_header.cpp), else all of them (its copy of rhs's temporaries too).
+int emitted_reaction_ops(const KernelSet& ks, int split_at) {
+  const Kernel& r = ks.reactions;
+  if (r.base_body == 0 || ks.rhs.body.size() <= static_cast<size_t>(std::max(split_at, 1))) return r.ops;
+  int shared = 0;
+  for (size_t i = 0; i < r.base_body; ++i) shared += count_ops(r.body[i].rhs);
+  return r.ops - shared;
+}
+
 std::string singular_json(const MaggiSystem& sys) {
   std::string s;
   for (const auto& set : sys.singular) {
@@ -319,7 +329,7 @@ int run_pipeline(const Options& opt, std::ostream& out, Diagnostics& diags) {
         "\"emit_s\": {:.6f}, \"total_s\": {:.6f}, \"ops_after_cse\": {}, \"ops_reactions\": {}, \"ops_all_kernels\": {}, "
         "\"peak_rss_bytes\": {}, \"strategy\": \"{}\", \"scene\": \"{}\", \"jacobian_kind\": \"{}\", \"singular_sets\": [{}]}}\n",
         sys->name, sys->n, sys->m, t_parse, t_derive, t_opt, t_emit, total, ks.rhs.ops, ks.reactions.ops,
-        ks.rhs.ops + ks.reactions.ops + ks.kinematics.ops + ks.kinetic_energy.ops + ks.constraint_residuals.ops +
+        ks.rhs.ops + emitted_reaction_ops(ks, opt.split_at) + ks.kinematics.ops + ks.kinetic_energy.ops + ks.constraint_residuals.ops +
             (ks.jacobian_symbolic ? ks.jacobian.ops : 0),
         peak_rss_bytes(), sys->strategy, opt.scene, ks.jacobian_symbolic ? "symbolic" : "forward-mode AD", singular_json(*sys));
     files.emplace_back(opt.stats, json);

@@ -135,12 +135,27 @@ class HeaderWriter {
 
   // Names of the temporaries of the kernel about to be printed: locals, or for a large kernel
   // entries of a workspace array filled by part functions (one huge function is what makes g++
-  // slow: its time grows faster than linearly with the size of a function).
-  void begin(const Kernel& k) const {
+  // slow: its time grows faster than linearly with the size of a function). A kernel that
+  // continues a split `base` (Kernel::base_body) shares base's part functions: its workspace is
+  // base's followed by its own temporaries, so g++ sees base's code once.
+  void begin(const Kernel& k, const Kernel* base = nullptr) const {
     split_names_.clear();
+    shared_ = nullptr;
+    if (base && k.base_body > 0 && base->body.size() > split_at_) {
+      shared_ = base;
+      for (size_t i = 0; i < base->body.size(); ++i) split_names_[base->body[i].lhs] = fmt::format("v_[{}]", i);
+      for (size_t i = k.base_body; i < k.body.size(); ++i)
+        split_names_[k.body[i].lhs] = fmt::format("v_[{}]", slot(k, i));
+      return;
+    }
     if (k.body.size() <= split_at_) return;
     for (size_t i = 0; i < k.body.size(); ++i) split_names_[k.body[i].lhs] = fmt::format("v_[{}]", i);
   }
+
+  // Where temporary i of k lives in the workspace v_ (begin).
+  size_t slot(const Kernel& k, size_t i) const { return shared_ ? shared_->body.size() + (i - k.base_body) : i; }
+
+  static size_t parts(size_t temporaries, size_t per_part) { return (temporaries + per_part - 1) / per_part; }
 
   std::string function(const Kernel& k, const std::string& name, const std::string& doc, const std::string& out_param,
                        const std::string& tail, const std::string& ret = "void") const {
@@ -149,15 +164,22 @@ class HeaderWriter {
         "    [[maybe_unused]] const BasicParameters<Scalar>& p_, [[maybe_unused]] const BasicInputs<Scalar>& u_";
     std::string s, calls;
     const bool split = !split_names_.empty();
+    const size_t own = shared_ ? k.base_body : 0;  // the first temporary this function's parts compute
+    size_t workspace = k.body.size();
+    if (shared_) {
+      workspace = shared_->body.size() + (k.body.size() - k.base_body);
+      for (size_t part = 0; part < parts(shared_->body.size(), split_at_); ++part)
+        calls += fmt::format("  detail_::{}_part{}(t, x_, p_, u_, v_);\n", shared_->name, part);
+    }
     if (split) {
-      for (size_t start = 0, part = 0; start < k.body.size(); start += split_at_, ++part) {
+      for (size_t start = own, part = 0; start < k.body.size(); start += split_at_, ++part) {
         size_t end = std::min(k.body.size(), start + split_at_);
         std::vector<ex> rhs;
         for (size_t i = start; i < end; ++i) rhs.push_back(k.body[i].rhs);
         s += fmt::format("namespace detail_ {{\ntemplate <class Scalar>\nvoid {}_part{}({}, Scalar* v_) {{\n", name, part,
                          params);
         std::string body = unpack(rhs);
-        for (size_t i = start; i < end; ++i) body += fmt::format("  v_[{}] = {};\n", i, cpp_.print(k.body[i].rhs));
+        for (size_t i = start; i < end; ++i) body += fmt::format("  v_[{}] = {};\n", slot(k, i), cpp_.print(k.body[i].rhs));
         s += math_usings(body) + body;
         s += "}\n}  // namespace detail_\n\n";
         calls += fmt::format("  detail_::{}_part{}(t, x_, p_, u_, v_);\n", name, part);
@@ -169,7 +191,13 @@ class HeaderWriter {
     std::string body;
     if (split) {
       body += unpack(k.outputs);
-      body += fmt::format("  // the temporaries, computed in {} parts\n  Scalar v_[{}];\n", (k.body.size() + split_at_ - 1) / split_at_, k.body.size());
+      if (shared_)
+        body += fmt::format("  // the temporaries: {} of {}'s, computed by its {} parts, then {} in {} parts\n  Scalar v_[{}];\n",
+                            k.base_body, shared_->name, parts(shared_->body.size(), split_at_), k.body.size() - k.base_body,
+                            parts(k.body.size() - k.base_body, split_at_), workspace);
+      else
+        body += fmt::format("  // the temporaries, computed in {} parts\n  Scalar v_[{}];\n", parts(k.body.size(), split_at_),
+                            workspace);
       body += calls;
     } else {
       std::vector<ex> all;
@@ -263,7 +291,7 @@ class HeaderWriter {
                     "Scalar* xdot_", tail);
     }
     if (ks.outputs.reactions) {
-      begin(ks.reactions);
+      begin(ks.reactions, &ks.rhs);
       size_t idx = 0;
       std::string tail = m > 0 ? null_space_solve(ks.reactions, idx, true) : std::string();
       s += function(ks.reactions, "reactions",
@@ -340,7 +368,7 @@ class HeaderWriter {
                     "Scalar* xdot_", tail);
     }
     if (ks.outputs.reactions) {
-      begin(ks.reactions);
+      begin(ks.reactions, &ks.rhs);
       std::string tail;
       size_t idx = 0;
       if (m > 0) {
@@ -530,6 +558,7 @@ class HeaderWriter {
   CppPrinter cpp_;
   size_t split_at_;
   mutable std::unordered_map<ex, std::string, std::hash<ex>, ex_is_equal> split_names_;
+  mutable const Kernel* shared_ = nullptr;  // the base whose part functions the current kernel calls
 };
 
 std::string names_or(const std::vector<std::string>& v, const char* none) {

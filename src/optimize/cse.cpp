@@ -1,7 +1,9 @@
 #include <fmt/format.h>
 
+#include <string>
 #include <unordered_map>
 #include <unordered_set>
+#include <utility>
 
 #include "derive/detail/expr_utils.hpp"
 #include "optimize/kernel.hpp"
@@ -40,6 +42,7 @@ ex with_operands(const ex& e, const exvector& ops) {
 // coefficient split is made once per node, not once per walk (each split builds a new product).
 class Cse {
  public:
+  explicit Cse(std::string prefix = "") : prefix_(std::move(prefix)) {}
   void count(const ex& e) {
     if (is_leaf(e)) return;
     Info& in = info(e);
@@ -55,7 +58,7 @@ class Cse {
     for_children(e, in, [&](const ex& ch) { emit_needed(ch, body); });
     if (in.uses >= 2 && !worth_inlining(e, in)) {
       ex rhs = rebuild(e, true);
-      symbol s(fmt::format("s{}_", counter_++));
+      symbol s(fmt::format("{}s{}_", prefix_, counter_++));
       body.push_back({s, rhs});
       in.temp = s;
       in.has_temp = true;
@@ -116,6 +119,7 @@ class Cse {
   static bool worth_inlining(const ex& e, Info& in) { return split(e, in) && is_leaf(in.rest) && in.coeff == -1; }
 
   std::unordered_map<ex, Info, std::hash<ex>, ex_is_equal> info_;
+  std::string prefix_;  // of the temporaries' names
   int counter_ = 0;
 };
 
@@ -141,7 +145,7 @@ void dag_nodes(const ex& e, ExSet& seen) {
 // operations; the operation count decides, so a round that saves nothing ends the pass.
 class PairFactoring {
  public:
-  explicit PairFactoring(Kernel& k) : k_(k) {}
+  explicit PairFactoring(Kernel& k, std::string prefix = "") : k_(k), prefix_(std::move(prefix)) {}
 
   void run(int max_rounds) {
     for (int round = 0; round < max_rounds; ++round) {
@@ -259,7 +263,7 @@ class PairFactoring {
       if (taken.count(p.first) || taken.count(p.second)) continue;
       taken.insert(p.first);
       taken.insert(p.second);
-      symbol t(fmt::format("p{}_", counter_++));
+      symbol t(fmt::format("{}p{}_", prefix_, counter_++));
       member_.emplace(p.first, chosen_.size());
       member_.emplace(p.second, chosen_.size());
       chosen_.push_back({p, t});
@@ -313,6 +317,7 @@ class PairFactoring {
   std::vector<std::pair<Pair, symbol>> chosen_;
   std::unordered_map<ex, size_t, std::hash<ex>, ex_is_equal> member_;  // operand -> its chosen pair
   std::vector<int> body_ops_, out_ops_;  // count_ops of each assignment and output
+  std::string prefix_;
   int counter_ = 0;
 };
 
@@ -324,21 +329,24 @@ size_t dag_size(const std::vector<ex>& exprs) {
   return seen.size();
 }
 
-Kernel build_kernel(const std::string& name, const std::vector<ex>& outputs, const std::vector<Assignment>& steps,
-                    bool factor_pairs) {
+namespace {
+// The kernel of `outputs` in which the symbols of `computed` are inputs (defined before it):
+// dead-step elimination stops at them, and the temporaries are named prefix + s0_, ...
+Kernel cse_kernel(const std::string& name, const std::vector<ex>& outputs, const std::vector<Assignment>& steps,
+                  bool factor_pairs, const ExSet& computed, const std::string& prefix) {
   // Dead-step elimination: keep the steps the outputs reach.
   ExSet needed, seen;
   std::unordered_set<std::string> names;
   for (const auto& o : outputs) collect_symbols(o, seen, names, needed);
   std::vector<const Assignment*> live;
   for (auto it = steps.rbegin(); it != steps.rend(); ++it) {
-    if (!needed.count(it->lhs)) continue;
+    if (!needed.count(it->lhs) || computed.count(it->lhs)) continue;
     live.push_back(&*it);
     collect_symbols(it->rhs, seen, names, needed);
   }
   std::reverse(live.begin(), live.end());
 
-  Cse cse;
+  Cse cse(prefix);
   for (const auto* st : live) cse.count(st->rhs);
   for (const auto& o : outputs) cse.count(o);
   Kernel k;
@@ -352,10 +360,47 @@ Kernel build_kernel(const std::string& name, const std::vector<ex>& outputs, con
   for (const auto& a : k.body) k.ops += count_ops(a.rhs);
   for (const auto& o : k.outputs) k.ops += count_ops(o);
   if (factor_pairs) {
-    PairFactoring pf(k);
+    PairFactoring pf(k, prefix);
     pf.start();
     pf.run(k.ops < 20000 ? 8 : 3);
   }
+  return k;
+}
+}  // namespace
+
+Kernel build_kernel(const std::string& name, const std::vector<ex>& outputs, const std::vector<Assignment>& steps,
+                    bool factor_pairs) {
+  return cse_kernel(name, outputs, steps, factor_pairs, {}, "");
+}
+
+Kernel extend_kernel(const std::string& name, const Kernel& base, const std::vector<ex>& base_outputs,
+                     const std::vector<ex>& outputs, const std::vector<Assignment>& steps, bool factor_pairs) {
+  ExSet computed;
+  for (const auto& a : base.body) computed.insert(a.lhs);
+  Kernel own = cse_kernel(name, outputs, steps, factor_pairs, computed, name.substr(0, 1) + "_");
+  Kernel k;
+  k.name = name;
+  k.outputs = base_outputs;
+  k.outputs.insert(k.outputs.end(), own.outputs.begin(), own.outputs.end());
+  // base's temporaries that these outputs reach (the rest would be dead code here), in base's order
+  ExSet needed, seen;
+  std::unordered_set<std::string> names;
+  for (const auto& o : k.outputs) collect_symbols(o, seen, names, needed);
+  for (auto it = own.body.rbegin(); it != own.body.rend(); ++it)
+    if (needed.count(it->lhs)) collect_symbols(it->rhs, seen, names, needed);
+  std::vector<bool> live(base.body.size(), false);
+  for (size_t i = base.body.size(); i-- > 0;)
+    if (needed.count(base.body[i].lhs)) {
+      live[i] = true;
+      collect_symbols(base.body[i].rhs, seen, names, needed);
+    }
+  for (size_t i = 0; i < base.body.size(); ++i)
+    if (live[i]) k.body.push_back(base.body[i]);
+  k.base = base.name;
+  k.base_body = k.body.size();
+  k.body.insert(k.body.end(), own.body.begin(), own.body.end());
+  for (const auto& a : k.body) k.ops += count_ops(a.rhs);
+  for (const auto& o : k.outputs) k.ops += count_ops(o);
   return k;
 }
 

@@ -32,16 +32,23 @@ KernelSet optimize(const MaggiSystem& s, const OutputSelection& outputs, Jacobia
   std::vector<ex> reac;
   if (s.formulation == Formulation::null_space) {
     append_null_space(s, rhs);
-    if (s.m > 0) append_null_space(s, reac);
   } else {
     append_mass_and_force(s, rhs);
-    if (s.m > 0) append_mass_and_force(s, reac);  // without constraints there is nothing to solve for
     for (int j = 0; j < s.m; ++j) reac.push_back(s.lambda0[j]);
     for (int j = 0; j < s.m; ++j)
       for (int b = 0; b < s.k; ++b) reac.push_back(s.lambda_w(j, b));
   }
   ks.rhs = build_kernel("rhs", rhs, s.steps, true);
-  if (outputs.reactions) ks.reactions = build_kernel("reactions", reac, s.steps, true);
+  if (outputs.reactions) {
+    // The reactions need the accelerations (Eq. 50): rhs' Mbar and f (or M, h, a, gamma), which
+    // they continue instead of recomputing (without constraints there is nothing to solve for).
+    if (s.m > 0) {
+      const std::vector<ex> mass_and_force(ks.rhs.outputs.begin() + s.n, ks.rhs.outputs.end());
+      ks.reactions = extend_kernel("reactions", ks.rhs, mass_and_force, reac, s.steps, true);
+    } else {
+      ks.reactions = build_kernel("reactions", {}, {});
+    }
+  }
 
   ks.kinematics = build_kernel("kinematics", qd, s.steps);
   // energy is T + V, residuals are velocity- and position-level: each output keeps both or neither

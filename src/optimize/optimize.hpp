@@ -7,7 +7,8 @@ namespace maggi {
 
 // Output layouts (the emitter relies on them):
 //   rhs:        q' (n), Mbar lower triangle row by row (k(k+1)/2), f (k)
-//   reactions:  Mbar lower triangle, f, lambda0 (m), lambda_w row-major (m x k)
+//   reactions:  Mbar lower triangle, f, lambda0 (m), lambda_w row-major (m x k); it continues rhs
+//               (extend_kernel: rhs's temporaries it needs, then its own), Mbar and f being rhs's outputs
 //   kinematics: q' (n);  kinetic_energy: T;  constraint_residuals: a q' + a_t (m)
 //   jacobian:   Mbar lower, f, dq'/dx row-major (n x n_state), then per state j: dMbar_j lower
 //               triangle and df/dx_j (k); empty when the system has no symbolic Jacobian, and

@@ -263,3 +263,64 @@ TEST_CASE("cse: every library model's kernels compute their inputs with no more 
     check_kernel(file + ": kinetic_energy", ks.kinetic_energy, {s.T.subs(s.qd_alias)}, s.steps, 8);
   }
 }
+
+// reactions continue rhs (extend_kernel): the header computes rhs's temporaries once for both, so
+// reactions' leading temporaries must be rhs's own (same symbol, same expression, rhs's order),
+// its own ones must not share a name with any of rhs's (the unsplit header declares both in one
+// function), and it must still compute Mbar, f, lambda0, lambda_w (or M, h, a, gamma) of the
+// derivation: checked numerically at kTol, as the other kernels, in both formulations.
+TEST_CASE("cse: reactions continue rhs's temporaries and compute what they did (both formulations)",
+          "[optimize][cse][reactions]") {
+  std::vector<std::string> files;
+  for (const char* f : {"sled.yaml", "cartesian_pendulum.yaml", "rolling_disk.yaml", "vehicle.yaml",
+                        "vehicle_dependent.yaml", "fourbar_cartesian.yaml", "ntrailer/ntrailer_N4.yaml"})
+    files.push_back(fmt::format("{}/models/{}", MAGGI_SOURCE_DIR, f));
+  for (const auto& file : files)
+    for (auto formulation : {maggi::Formulation::maggi, maggi::Formulation::null_space}) {
+      const bool ns = formulation == maggi::Formulation::null_space;
+      INFO(file << (ns ? " (null space)" : ""));
+      maggi::Diagnostics d;
+      auto spec = maggi::parse_model(file, d);
+      REQUIRE(spec);
+      spec->formulation = formulation;
+      auto sys = maggi::derive(*spec, d);
+      REQUIRE(sys);
+      const auto& s = *sys;
+      REQUIRE(s.m > 0);
+      auto ks = maggi::optimize(s);
+      const maggi::Kernel& r = ks.reactions;
+      CHECK(r.base == "rhs");
+      REQUIRE(r.base_body <= r.body.size());
+      std::unordered_map<std::string, size_t> in_rhs;  // name -> index in rhs's body
+      for (size_t i = 0; i < ks.rhs.body.size(); ++i) in_rhs[ks.rhs.body[i].lhs.get_name()] = i;
+      size_t last = 0;
+      for (size_t i = 0; i < r.base_body; ++i) {
+        auto it = in_rhs.find(r.body[i].lhs.get_name());
+        REQUIRE(it != in_rhs.end());
+        const auto& a = ks.rhs.body[it->second];
+        CHECK(a.lhs.is_equal(r.body[i].lhs));
+        CHECK(a.rhs.is_equal(r.body[i].rhs));
+        CHECK((i == 0 || it->second > last));
+        last = it->second;
+      }
+      for (size_t i = r.base_body; i < r.body.size(); ++i) CHECK(in_rhs.count(r.body[i].lhs.get_name()) == 0);
+      // the layout of optimize.hpp, from the derivation
+      std::vector<ex> reac;
+      if (ns) {
+        for (int i = 0; i < s.n; ++i)
+          for (int j = 0; j <= i; ++j) reac.push_back(s.M(i, j));
+        for (int i = 0; i < s.n; ++i) reac.push_back(s.h[i]);
+        for (int j = 0; j < s.m; ++j)
+          for (int i = 0; i < s.n; ++i) reac.push_back(s.rows(j, i));
+        for (int j = 0; j < s.m; ++j) reac.push_back(s.gamma[j]);
+      } else {
+        for (int a = 0; a < s.k; ++a)
+          for (int b = 0; b <= a; ++b) reac.push_back(s.Mbar(a, b));
+        for (int a = 0; a < s.k; ++a) reac.push_back(s.f[a]);
+        for (int j = 0; j < s.m; ++j) reac.push_back(s.lambda0[j]);
+        for (int j = 0; j < s.m; ++j)
+          for (int b = 0; b < s.k; ++b) reac.push_back(s.lambda_w(j, b));
+      }
+      check_kernel(file + ": reactions", r, reac, s.steps, 9);
+    }
+}
