@@ -325,13 +325,17 @@ int run_pipeline(const Options& opt, std::ostream& out, Diagnostics& diags) {
   if (!opt.output.empty()) files.emplace_back(opt.output, header);
   if (!opt.stats.empty()) {
     std::string json = fmt::format(
-        "{{\"model\": \"{}\", \"n\": {}, \"m\": {}, \"parse_s\": {:.6f}, \"derive_s\": {:.6f}, \"optimize_s\": {:.6f}, "
-        "\"emit_s\": {:.6f}, \"total_s\": {:.6f}, \"ops_after_cse\": {}, \"ops_reactions\": {}, \"ops_all_kernels\": {}, "
-        "\"peak_rss_bytes\": {}, \"strategy\": \"{}\", \"scene\": \"{}\", \"jacobian_kind\": \"{}\", \"singular_sets\": [{}]}}\n",
+        "{{\"model\": \"{}\", \"n\": {}, \"m\": {}, \"parse_s\": {:.6f}, \"derive_s\": {:.6f}, "
+        "\"optimize_s\": {:.6f}, "
+        "\"emit_s\": {:.6f}, \"total_s\": {:.6f}, \"ops_after_cse\": {}, \"ops_reactions\": {}, "
+        "\"ops_all_kernels\": {}, "
+        "\"peak_rss_bytes\": {}, \"strategy\": \"{}\", \"scene\": \"{}\", \"jacobian_kind\": \"{}\", "
+        "\"singular_sets\": [{}]}}\n",
         sys->name, sys->n, sys->m, t_parse, t_derive, t_opt, t_emit, total, ks.rhs.ops, ks.reactions.ops,
-        ks.rhs.ops + emitted_reaction_ops(ks, opt.split_at) + ks.kinematics.ops + ks.kinetic_energy.ops + ks.constraint_residuals.ops +
-            (ks.jacobian_symbolic ? ks.jacobian.ops : 0),
-        peak_rss_bytes(), sys->strategy, opt.scene, ks.jacobian_symbolic ? "symbolic" : "forward-mode AD", singular_json(*sys));
+        ks.rhs.ops + emitted_reaction_ops(ks, opt.split_at) + ks.kinematics.ops + ks.kinetic_energy.ops +
+            ks.constraint_residuals.ops + (ks.jacobian_symbolic ? ks.jacobian.ops : 0),
+        peak_rss_bytes(), sys->strategy, opt.scene, ks.jacobian_symbolic ? "symbolic" : "forward-mode AD",
+        singular_json(*sys));
     files.emplace_back(opt.stats, json);
   }
   if (!files.empty()) {

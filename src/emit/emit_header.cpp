@@ -143,7 +143,8 @@ class HeaderWriter {
     shared_ = nullptr;
     if (base && k.base_body > 0 && base->body.size() > split_at_) {
       shared_ = base;
-      for (size_t i = 0; i < base->body.size(); ++i) split_names_[base->body[i].lhs] = fmt::format("v_[{}]", i);
+      for (size_t i = 0; i < base->body.size(); ++i)
+        split_names_[base->body[i].lhs] = fmt::format("v_[{}]", i);
       for (size_t i = k.base_body; i < k.body.size(); ++i)
         split_names_[k.body[i].lhs] = fmt::format("v_[{}]", slot(k, i));
       return;
@@ -153,7 +154,9 @@ class HeaderWriter {
   }
 
   // Where temporary i of k lives in the workspace v_ (begin).
-  size_t slot(const Kernel& k, size_t i) const { return shared_ ? shared_->body.size() + (i - k.base_body) : i; }
+  size_t slot(const Kernel& k, size_t i) const {
+    return shared_ ? shared_->body.size() + (i - k.base_body) : i;
+  }
 
   static size_t parts(size_t temporaries, size_t per_part) { return (temporaries + per_part - 1) / per_part; }
 
@@ -179,7 +182,8 @@ class HeaderWriter {
         s += fmt::format("namespace detail_ {{\ntemplate <class Scalar>\nvoid {}_part{}({}, Scalar* v_) {{\n", name, part,
                          params);
         std::string body = unpack(rhs);
-        for (size_t i = start; i < end; ++i) body += fmt::format("  v_[{}] = {};\n", slot(k, i), cpp_.print(k.body[i].rhs));
+        for (size_t i = start; i < end; ++i)
+          body += fmt::format("  v_[{}] = {};\n", slot(k, i), cpp_.print(k.body[i].rhs));
         s += math_usings(body) + body;
         s += "}\n}  // namespace detail_\n\n";
         calls += fmt::format("  detail_::{}_part{}(t, x_, p_, u_, v_);\n", name, part);
@@ -192,12 +196,14 @@ class HeaderWriter {
     if (split) {
       body += unpack(k.outputs);
       if (shared_)
-        body += fmt::format("  // the temporaries: {} of {}'s, computed by its {} parts, then {} in {} parts\n  Scalar v_[{}];\n",
-                            k.base_body, shared_->name, parts(shared_->body.size(), split_at_), k.body.size() - k.base_body,
-                            parts(k.body.size() - k.base_body, split_at_), workspace);
+        body += fmt::format(
+            "  // the temporaries: {} of {}'s, computed by its {} parts, then {} in {} parts\n  Scalar "
+            "v_[{}];\n",
+            k.base_body, shared_->name, parts(shared_->body.size(), split_at_), k.body.size() - k.base_body,
+            parts(k.body.size() - k.base_body, split_at_), workspace);
       else
-        body += fmt::format("  // the temporaries, computed in {} parts\n  Scalar v_[{}];\n", parts(k.body.size(), split_at_),
-                            workspace);
+        body += fmt::format("  // the temporaries, computed in {} parts\n  Scalar v_[{}];\n",
+                            parts(k.body.size(), split_at_), workspace);
       body += calls;
     } else {
       std::vector<ex> all;

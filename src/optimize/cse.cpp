@@ -332,8 +332,9 @@ size_t dag_size(const std::vector<ex>& exprs) {
 namespace {
 // The kernel of `outputs` in which the symbols of `computed` are inputs (defined before it):
 // dead-step elimination stops at them, and the temporaries are named prefix + s0_, ...
-Kernel cse_kernel(const std::string& name, const std::vector<ex>& outputs, const std::vector<Assignment>& steps,
-                  bool factor_pairs, const ExSet& computed, const std::string& prefix) {
+Kernel cse_kernel(const std::string& name, const std::vector<ex>& outputs,
+                  const std::vector<Assignment>& steps, bool factor_pairs, const ExSet& computed,
+                  const std::string& prefix) {
   // Dead-step elimination: keep the steps the outputs reach.
   ExSet needed, seen;
   std::unordered_set<std::string> names;
@@ -368,13 +369,14 @@ Kernel cse_kernel(const std::string& name, const std::vector<ex>& outputs, const
 }
 }  // namespace
 
-Kernel build_kernel(const std::string& name, const std::vector<ex>& outputs, const std::vector<Assignment>& steps,
-                    bool factor_pairs) {
+Kernel build_kernel(const std::string& name, const std::vector<ex>& outputs,
+                    const std::vector<Assignment>& steps, bool factor_pairs) {
   return cse_kernel(name, outputs, steps, factor_pairs, {}, "");
 }
 
 Kernel extend_kernel(const std::string& name, const Kernel& base, const std::vector<ex>& base_outputs,
-                     const std::vector<ex>& outputs, const std::vector<Assignment>& steps, bool factor_pairs) {
+                     const std::vector<ex>& outputs, const std::vector<Assignment>& steps,
+                     bool factor_pairs) {
   ExSet computed;
   for (const auto& a : base.body) computed.insert(a.lhs);
   Kernel own = cse_kernel(name, outputs, steps, factor_pairs, computed, name.substr(0, 1) + "_");
