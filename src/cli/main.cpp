@@ -44,7 +44,8 @@ int main(int argc, char** argv) {
   app.add_option("--scene", opt.scene,
                  "specialize to a scene: only its effects, its outputs, its fixed parameters folded in");
   app.add_option("--split-at", opt.split_at,
-                 "emit functions with more temporaries than this as part functions (faster to compile)")
+                 "emit functions with more temporaries than this as part functions of at most min(this, 500) "
+                 "temporaries (faster to compile)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   app.add_option("--jacobian", opt.jacobian,

@@ -14,6 +14,13 @@ using namespace GiNaC;
 
 namespace {
 
+// Temporaries per part function of a kernel split for having more than --split-at of them: g++'s
+// register allocation grows faster than linearly with a function's size, and once a kernel is split
+// smaller parts cost nothing per call (bench/README.md, "rhs and reactions share their code": n-trailer
+// N = 32, parts of 500 instead of 1500: g++ -O2 18 % less CPU and 30 % less memory, rhs per call the
+// same). Kernels up to --split-at stay one function, which is faster per call than any split.
+constexpr size_t kPartSize = 500;
+
 // Tangent directions per dual-number evaluation of rhs in the AD Jacobians (bench/jacobian_bench).
 constexpr int kJacobianChunk = 8;
 
@@ -68,7 +75,11 @@ std::string math_usings(const std::string& code) {
 class HeaderWriter {
  public:
   HeaderWriter(const ModelSpec& spec, const MaggiSystem& sys, size_t split_at)
-      : spec_(spec), sys_(sys), cpp_(namer()), split_at_(split_at) {}
+      : spec_(spec),
+        sys_(sys),
+        cpp_(namer()),
+        split_at_(split_at),
+        part_size_(std::min(split_at, kPartSize)) {}
 
   std::string declarations(const KernelSet& ks) const {
     std::string s;
@@ -171,12 +182,12 @@ class HeaderWriter {
     size_t workspace = k.body.size();
     if (shared_) {
       workspace = shared_->body.size() + (k.body.size() - k.base_body);
-      for (size_t part = 0; part < parts(shared_->body.size(), split_at_); ++part)
+      for (size_t part = 0; part < parts(shared_->body.size(), part_size_); ++part)
         calls += fmt::format("  detail_::{}_part{}(t, x_, p_, u_, v_);\n", shared_->name, part);
     }
     if (split) {
-      for (size_t start = own, part = 0; start < k.body.size(); start += split_at_, ++part) {
-        size_t end = std::min(k.body.size(), start + split_at_);
+      for (size_t start = own, part = 0; start < k.body.size(); start += part_size_, ++part) {
+        size_t end = std::min(k.body.size(), start + part_size_);
         std::vector<ex> rhs;
         for (size_t i = start; i < end; ++i) rhs.push_back(k.body[i].rhs);
         s += fmt::format("namespace detail_ {{\ntemplate <class Scalar>\nvoid {}_part{}({}, Scalar* v_) {{\n", name, part,
@@ -199,11 +210,11 @@ class HeaderWriter {
         body += fmt::format(
             "  // the temporaries: {} of {}'s, computed by its {} parts, then {} in {} parts\n  Scalar "
             "v_[{}];\n",
-            k.base_body, shared_->name, parts(shared_->body.size(), split_at_), k.body.size() - k.base_body,
-            parts(k.body.size() - k.base_body, split_at_), workspace);
+            k.base_body, shared_->name, parts(shared_->body.size(), part_size_), k.body.size() - k.base_body,
+            parts(k.body.size() - k.base_body, part_size_), workspace);
       else
         body += fmt::format("  // the temporaries, computed in {} parts\n  Scalar v_[{}];\n",
-                            parts(k.body.size(), split_at_), workspace);
+                            parts(k.body.size(), part_size_), workspace);
       body += calls;
     } else {
       std::vector<ex> all;
@@ -563,6 +574,7 @@ class HeaderWriter {
   const MaggiSystem& sys_;
   CppPrinter cpp_;
   size_t split_at_;
+  size_t part_size_;  // temporaries per part function of a split kernel
   mutable std::unordered_map<ex, std::string, std::hash<ex>, ex_is_equal> split_names_;
   mutable const Kernel* shared_ = nullptr;  // the base whose part functions the current kernel calls
 };

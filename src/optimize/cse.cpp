@@ -133,6 +133,16 @@ void collect_symbols(const ex& e, ExSet& seen, std::unordered_set<std::string>& 
   for (size_t i = 0; i < e.nops(); ++i) collect_symbols(e.op(i), seen, names, syms);
 }
 
+// The names of the symbols in e, each distinct node visited once.
+void symbol_names(const ex& e, ExSet& seen, std::unordered_set<std::string>& names) {
+  if (node_kind(e) == Node::symbol) {
+    names.insert(ex_to<symbol>(e).get_name());
+    return;
+  }
+  if (is_leaf(e) || !seen.insert(e).second) return;
+  for (size_t i = 0; i < e.nops(); ++i) symbol_names(e.op(i), seen, names);
+}
+
 void dag_nodes(const ex& e, ExSet& seen) {
   if (!seen.insert(e).second) return;
   for (size_t i = 0; i < e.nops(); ++i) dag_nodes(e.op(i), seen);
@@ -384,17 +394,19 @@ Kernel extend_kernel(const std::string& name, const Kernel& base, const std::vec
   k.name = name;
   k.outputs = base_outputs;
   k.outputs.insert(k.outputs.end(), own.outputs.begin(), own.outputs.end());
-  // base's temporaries that these outputs reach (the rest would be dead code here), in base's order
-  ExSet needed, seen;
-  std::unordered_set<std::string> names;
-  for (const auto& o : k.outputs) collect_symbols(o, seen, names, needed);
+  // base's temporaries that these outputs reach (the rest would be dead code here), in base's order;
+  // by name (a kernel's temporaries, steps and leaves have distinct names)
+  std::unordered_set<std::string> needed;
+  ExSet seen;
+  const auto reach = [&](const ex& e) { symbol_names(e, seen, needed); };
+  for (const auto& o : k.outputs) reach(o);
   for (auto it = own.body.rbegin(); it != own.body.rend(); ++it)
-    if (needed.count(it->lhs)) collect_symbols(it->rhs, seen, names, needed);
+    if (needed.count(it->lhs.get_name())) reach(it->rhs);
   std::vector<bool> live(base.body.size(), false);
   for (size_t i = base.body.size(); i-- > 0;)
-    if (needed.count(base.body[i].lhs)) {
+    if (needed.count(base.body[i].lhs.get_name())) {
       live[i] = true;
-      collect_symbols(base.body[i].rhs, seen, names, needed);
+      reach(base.body[i].rhs);
     }
   for (size_t i = 0; i < base.body.size(); ++i)
     if (live[i]) k.body.push_back(base.body[i]);
