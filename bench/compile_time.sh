@@ -5,6 +5,8 @@
 #   bench/compile_time.sh [--maggi-gen BIN] [--outdir DIR] [--split "1500 300"] [--jacobian "auto symbolic"]
 #                         [--time-report] MODEL...
 # MODEL is a path to a model file (tools/gen_ntrailer.py --n 64 --outdir DIR writes ntrailer_N64.yaml).
+# ops (all kernels): the operations the header spells out (reactions' own only where it calls a split
+# rhs's part functions; rhs on the Dual type is not counted again).
 # Columns: wall and CPU (user + sys) seconds of g++, its peak RSS (/usr/bin/time), and the 1-min load
 # average before each compile: on a loaded machine the CPU seconds are the figure to compare (the
 # wall time then mostly measures the other processes). --time-report keeps g++'s -ftime-report in
