@@ -97,7 +97,8 @@ endif()
 # Issue 17: maggi-gen sweep (bit-for-bit rows, thread-count independence, failing runs, located
 # errors; the same table under mpirun -n 2 when the runtime is built with MPI)
 if(TARGET maggi_run)
-  foreach(case simulate threads failing design errors)
+  foreach(case simulate threads failing design errors linearize_point linearize_threshold linearize_threads
+          linearize_failing)
     add_test(NAME sweep_${case}
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep.sh ${case} $<TARGET_FILE:maggi-gen> ${PROJECT_SOURCE_DIR})
     set_tests_properties(sweep_${case} PROPERTIES ENVIRONMENT MAGGI_TEST_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/sweep-cache)

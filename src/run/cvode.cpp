@@ -140,6 +140,7 @@ void integrate_cvode(const Problem& pb, const RunSettings& rs, Trajectory<double
   check(CVodeSetUserData(s.mem, &user), "CVodeSetUserData");
   check(CVodeSStolerances(s.mem, rs.rtol, rs.atol), "CVodeSStolerances");
   check(CVodeSetMaxNumSteps(s.mem, rs.max_steps), "CVodeSetMaxNumSteps");
+  if (rs.max_step > 0) check(CVodeSetMaxStep(s.mem, rs.max_step), "CVodeSetMaxStep");
   check(CVodeSetStopTime(s.mem, times.back()), "CVodeSetStopTime");
   // Newton iteration with a dense LU of I - gamma J, J the emitted analytic jacobian, for both
   // families. For Adams this needs fewer right-hand sides than fixed-point iteration on the free

@@ -25,7 +25,23 @@ namespace maggi::run {
 std::string describe(const RunSettings& rs) {
   if (rs.step > 0) return fmt::format("{}, fixed step <= {:g}", name_of(rs.method), rs.step);
   const char* how = rs.method == Method::rkf78 ? "steps onto each output time" : "dense output";
-  return fmt::format("{}, rtol {:g}, atol {:g} ({})", name_of(rs.method), rs.rtol, rs.atol, how);
+  return fmt::format("{}, rtol {:g}, atol {:g}{} ({})", name_of(rs.method), rs.rtol, rs.atol,
+                     rs.max_step > 0 ? fmt::format(", max step {:g}", rs.max_step) : std::string(), how);
+}
+
+namespace {
+template <class S>
+S max_step_of(const RunSettings& rs, const std::vector<S>& times) {
+  if (rs.max_step > 0) return S(rs.max_step);
+  S h = 0;
+  if (rs.free_steps && rs.method == Method::rkf78 && !(rs.step > 0))
+    for (std::size_t k = 1; k < times.size(); ++k) h = std::max(h, times[k] - times[k - 1]);
+  return h;
+}
+}  // namespace
+
+double max_step_for(const RunSettings& rs, const std::vector<double>& times) {
+  return max_step_of(rs, times);
 }
 
 namespace odeint = boost::numeric::odeint;
@@ -339,7 +355,12 @@ void explicit_method(Evaluator<S>& ev, const RunSettings& rs, State& x, const st
   Stabilizer<S>& stab = ev.stab;
   using Sys = OdeSystem<S, State>;
   Sys sys{&ev};
-  const auto dt0 = [&] { return initial_step<S>(sys, x, times.front(), times.back(), rs); };
+  // H: Odeint's max_dt (0: none); the first step is cut to it too, so no try is refused for length
+  const S H = max_step_of(rs, times);
+  const auto dt0 = [&] {
+    const S h = initial_step<S>(sys, x, times.front(), times.back(), rs);
+    return H > 0 ? std::min(h, H) : h;
+  };
   const S atol = S(rs.atol), rtol = S(rs.rtol);
   switch (rs.method) {
     case Method::rk4: {
@@ -359,10 +380,10 @@ void explicit_method(Evaluator<S>& ev, const RunSettings& rs, State& x, const st
         Dopri st;
         run_fixed(st, sys, x, times, rec, stats, rs, stab);
       } else if (rs.dense || rs.free_steps) {
-        auto st = odeint::make_dense_output(atol, rtol, Dopri());
+        auto st = odeint::make_dense_output(atol, rtol, H, Dopri());
         run_dense(st, sys, x, times, rec, stats, rs, dt0(), stab);
       } else {
-        auto st = odeint::make_controlled(atol, rtol, Dopri());
+        auto st = odeint::make_controlled(atol, rtol, H, Dopri());
         run_controlled(st, sys, x, times, rec, stats, rs, dt0(), stab, [&st] { st.reset(); });
       }
       return;
@@ -376,10 +397,10 @@ void explicit_method(Evaluator<S>& ev, const RunSettings& rs, State& x, const st
         Rkf st;
         run_fixed(st, sys, x, times, rec, stats, rs, stab);
       } else if (rs.free_steps) {
-        auto st = odeint::make_controlled(atol, rtol, Rkf());
+        auto st = odeint::make_controlled(atol, rtol, H, Rkf());
         run_free_controlled(st, sys, x, times, rec, stats, rs, dt0(), stab);
       } else {
-        auto st = odeint::make_controlled(atol, rtol, Rkf());
+        auto st = odeint::make_controlled(atol, rtol, H, Rkf());
         run_controlled(st, sys, x, times, rec, stats, rs, dt0(), stab);
       }
       return;
@@ -388,10 +409,10 @@ void explicit_method(Evaluator<S>& ev, const RunSettings& rs, State& x, const st
       if (rs.step > 0) throw IntegrationError("bulirsch_stoer has no fixed-step mode", double(times.front()));
       if (rs.dense || rs.free_steps) {
         // control_interpolation: the error of the dense-output polynomial is controlled too
-        odeint::bulirsch_stoer_dense_out<State, S, State, S> st(atol, rtol, S(1), S(1), S(0), true);
+        odeint::bulirsch_stoer_dense_out<State, S, State, S> st(atol, rtol, S(1), S(1), H, true);
         run_dense(st, sys, x, times, rec, stats, rs, dt0(), stab);
       } else {
-        odeint::bulirsch_stoer<State, S, State, S> st(atol, rtol);
+        odeint::bulirsch_stoer<State, S, State, S> st(atol, rtol, S(1), S(1), H);
         run_controlled(st, sys, x, times, rec, stats, rs, dt0(), stab);
       }
       return;
@@ -416,13 +437,15 @@ void rosenbrock_method(Evaluator<S>& ev, const RunSettings& rs, ublas::vector<S>
     run_fixed(st, system, x, times, rec, stats, rs, stab);
     return;
   }
-  const S dt = initial_step<S>(sys, x, times.front(), times.back(), rs);
+  const S H = max_step_of(rs, times);
+  const S dt = H > 0 ? std::min(initial_step<S>(sys, x, times.front(), times.back(), rs), H)
+                     : initial_step<S>(sys, x, times.front(), times.back(), rs);
   if (rs.dense || rs.free_steps) {
     odeint::rosenbrock4_dense_output<odeint::rosenbrock4_controller<Ros>> st(
-        odeint::rosenbrock4_controller<Ros>(atol, rtol));
+        odeint::rosenbrock4_controller<Ros>(atol, rtol, H));
     run_dense(st, system, x, times, rec, stats, rs, dt, stab);
   } else {
-    odeint::rosenbrock4_controller<Ros> st(atol, rtol);
+    odeint::rosenbrock4_controller<Ros> st(atol, rtol, H);
     run_controlled(st, system, x, times, rec, stats, rs, dt, stab);
   }
 }

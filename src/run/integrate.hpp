@@ -16,6 +16,13 @@ struct RunSettings {
   double rtol = 1e-8, atol = 1e-11;
   double step = 0;             // > 0: fixed steps of at most this size (any method)
   long max_steps = 20'000'000;
+  // > 0: no error-controlled step (dopri5, rkf78, bulirsch_stoer, rosenbrock4 through Odeint's
+  // max_dt; cvode_* through CVodeSetMaxStep) is longer. 0 (the default): no limit, except rkf78's
+  // free steps, limited to the largest output spacing (max_step_for): Fehlberg's error estimate
+  // 41/840 (k1 + k11 - k12 - k13) h vanishes on quadratures, so on a motion that nearly is one it
+  // accepts steps of hundreds of time units (sled_long: 17 steps over 10^4 at rtol 1e-3) whose
+  // error it cannot see; stepping onto each output time (simulate) had the same bound.
+  double max_step = 0;
   bool dense = true;           // dopri5/rosenbrock4: dense output (else step onto each output time)
   // the steps do not see the output grid: rkf78 steps freely, fixed steps of rs.step divide
   // t_end - t0 (not each output interval), and the outputs come from Hermite interpolation of the
@@ -31,6 +38,7 @@ struct RunSettings {
   static RunSettings from(const IntegratorSpec& s) {
     RunSettings r;
     r.method = s.method, r.rtol = s.rtol, r.atol = s.atol, r.step = s.step, r.max_steps = s.max_steps;
+    r.max_step = s.max_step;
     return r;
   }
   // the scene's integrator and stabilization
@@ -40,6 +48,10 @@ struct RunSettings {
     return r;
   }
 };
+
+// The longest step of an error-controlled run on the output grid `times` (0: no limit): rs.max_step,
+// else for rkf78's free steps the largest output spacing (see RunSettings::max_step).
+double max_step_for(const RunSettings& rs, const std::vector<double>& times);
 
 // How a run steps, for the CSV header and the summary ("dopri5, rtol 1e-08, atol 1e-11 (dense output)").
 std::string describe(const RunSettings& rs);

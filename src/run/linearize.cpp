@@ -183,13 +183,18 @@ struct Linearizer::Impl {
   }
 
   // The model file's name and line of holonomic row k (for messages), else "holonomic row k".
-  std::pair<std::string, SourceLoc> holonomic_row_name(int k) const {
+  // Read once, in make(): parsing the model is symbolic work (GiNaC), which a linearizer on a
+  // sweep's worker thread must not do.
+  std::vector<std::pair<std::string, SourceLoc>> row_names;
+  void read_row_names() {
     Diagnostics quiet;
-    if (auto spec = maggi::parse_model(model_path, quiet);
-        spec && k < int(spec->holonomic_constraints.size())) {
-      const auto& h = spec->holonomic_constraints[std::size_t(k)];
-      return {h.name.empty() ? fmt::format("'{}'", h.expr.text) : "'" + h.name + "'", h.expr.loc};
-    }
+    if (auto spec = maggi::parse_model(model_path, quiet))
+      for (const auto& h : spec->holonomic_constraints)
+        row_names.emplace_back(h.name.empty() ? fmt::format("'{}'", h.expr.text) : "'" + h.name + "'",
+                               h.expr.loc);
+  }
+  std::pair<std::string, SourceLoc> holonomic_row_name(int k) const {
+    if (k < int(row_names.size())) return row_names[std::size_t(k)];
     return {fmt::format("holonomic row {}", k + 1), SourceLoc{}};
   }
 
@@ -704,16 +709,23 @@ std::optional<Linearizer> Linearizer::make(const Scene& scene, const Problem& pb
   const bool errors = std::any_of(diags.all().begin() + std::ptrdiff_t(before), diags.all().end(),
                                   [](const Diagnostic& d) { return d.severity == Severity::error; });
   if (errors) return std::nullopt;
+  if (I->nh) I->read_row_names();
   return Linearizer(std::move(I));
 }
 
 std::optional<LinearSystem> Linearizer::linearize(Diagnostics& diags) {
-  LinearSystem L;
-  OperatingPoint P = impl_->base;
-  if (!impl_->at_point(P, L, diags, true, "")) return std::nullopt;
-  impl_->base = P;
+  auto L = linearize_at(impl_->base, diags);
+  if (L) impl_->base = L->point;
   return L;
 }
+
+std::optional<LinearSystem> Linearizer::linearize_at(OperatingPoint P, Diagnostics& diags) {
+  LinearSystem L;
+  if (!impl_->at_point(P, L, diags, true, "")) return std::nullopt;
+  return L;
+}
+
+bool Linearizer::thread_safe() const { return impl_->conditions.empty(); }
 
 // ---- modes ----------------------------------------------------------------------------------
 
@@ -869,6 +881,33 @@ std::optional<SweepSpec> parse_sweep(const std::string& text, std::string* error
   return s;
 }
 
+std::vector<cplx> sorted_eigenvalues(const MatrixXd& A) {
+  std::vector<cplx> lam;
+  if (A.rows() == 0) return lam;
+  Eigen::EigenSolver<MatrixXd> es(A, false);
+  for (Eigen::Index i = 0; i < A.rows(); ++i) lam.push_back(es.eigenvalues()(i));
+  std::sort(lam.begin(), lam.end(),
+            [](cplx a, cplx b) { return a.real() != b.real() ? a.real() > b.real() : a.imag() > b.imag(); });
+  return lam;
+}
+
+double stability_tolerance(const std::vector<cplx>& lambda) {
+  double s = 1;
+  for (const cplx& z : lambda) s = std::max(s, std::abs(z));
+  return 1e-6 * s;
+}
+
+Stability stability_of(const std::vector<cplx>& lambda) {
+  const double tol = stability_tolerance(lambda);
+  double re = -std::numeric_limits<double>::infinity();
+  for (const cplx& z : lambda) re = std::max(re, z.real());
+  return re > tol ? Stability::unstable : re < -tol ? Stability::stable : Stability::marginal;
+}
+
+const char* name_of(Stability s) {
+  return s == Stability::stable ? "stable" : s == Stability::unstable ? "unstable" : "marginal";
+}
+
 namespace {
 
 std::vector<cplx> eigenvalues(const MatrixXd& A) {
@@ -998,12 +1037,8 @@ std::optional<SweepResult> Linearizer::sweep(const SweepSpec& spec, Diagnostics&
     LinearSystem L;
     if (!system_at(v, from, L, diags)) return std::nullopt;
     from = L.point;
-    std::vector<cplx> lam = eigenvalues(L.A);
-    if (k == 0)
-      std::sort(lam.begin(), lam.end(), [](cplx a, cplx b) {
-        return a.real() != b.real() ? a.real() > b.real() : a.imag() > b.imag();
-      });
-    else
+    std::vector<cplx> lam = k == 0 ? sorted_eigenvalues(L.A) : eigenvalues(L.A);
+    if (k > 0)
       lam = continue_branches(lam, res.branches.back(),
                               k >= 2 ? &res.branches[res.branches.size() - 2] : nullptr);
     res.values.push_back(v);
@@ -1012,13 +1047,8 @@ std::optional<SweepResult> Linearizer::sweep(const SweepSpec& spec, Diagnostics&
   // stability boundaries: a branch whose real part changes between > tol and <= tol; tol covers
   // the sqrt(eps |A|) scatter of eigenvalues near a coalescence (double zero)
   const std::size_t nb = res.branches.empty() ? 0 : res.branches.front().size();
-  const auto scale_of = [](const std::vector<cplx>& l) {
-    double s = 1;
-    for (const cplx& z : l) s = std::max(s, std::abs(z));
-    return s;
-  };
   const auto unstable = [&](const std::vector<cplx>& l, std::size_t b) {
-    return l[b].real() > 1e-6 * scale_of(l);
+    return l[b].real() > stability_tolerance(l);
   };
   for (std::size_t b = 0; b < nb; ++b)
     for (std::size_t k = 0; k + 1 < res.values.size(); ++k) {
@@ -1026,7 +1056,7 @@ std::optional<SweepResult> Linearizer::sweep(const SweepSpec& spec, Diagnostics&
       const auto& l1 = res.branches[k + 1];
       if (unstable(l0, b) == unstable(l1, b)) continue;
       const double va = res.values[k], vb = res.values[k + 1];
-      const double tol0 = 1e-6 * scale_of(l0), tol1 = 1e-6 * scale_of(l1);
+      const double tol0 = stability_tolerance(l0), tol1 = stability_tolerance(l1);
       const bool oscillatory = std::abs(l0[b].imag()) > tol0 && std::abs(l1[b].imag()) > tol1;
       // the conjugate partner of an oscillatory branch crosses at the same value: report once
       if (oscillatory && l0[b].imag() < 0) continue;

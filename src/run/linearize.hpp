@@ -73,6 +73,19 @@ struct SecondOrderForm {
 std::optional<SecondOrderForm> second_order_form(const LinearSystem& sys, const CompiledModel& m,
                                                  std::string* why_not);
 
+// The eigenvalues of A, every one (a conjugate pair as two), in the order `linearize --sweep`
+// starts its branches at the first point: real part descending, then imaginary part descending.
+std::vector<std::complex<double>> sorted_eigenvalues(const Eigen::MatrixXd& A);
+
+// Linear stability from the eigenvalues, with the threshold the sweep's boundaries use: a real part
+// above tol = 1e-6 max(1, max |lambda|) is unstable; stable when every real part is below -tol;
+// else marginal (a zero or undamped mode: a conserved quantity, a family of steady motions, an
+// oscillation of a conservative system).
+enum class Stability { stable, marginal, unstable };
+double stability_tolerance(const std::vector<std::complex<double>>& lambda);
+Stability stability_of(const std::vector<std::complex<double>>& lambda);
+const char* name_of(Stability s);
+
 struct SweepSpec {
   std::string name;  // a parameter, an input or a state of the operating point
   double a = 0, b = 0;
@@ -105,6 +118,16 @@ class Linearizer {
   // Complete, check and linearize the scene's point. Errors (Newton, not steady, non-finite
   // Jacobian) are located at the scene's operating_point: keys.
   std::optional<LinearSystem> linearize(Diagnostics& diags);
+
+  // The same request (solve:, free:, cyclic:, conditions:, tolerance:) at another point: P's state
+  // (the guess), parameters and inputs; the structure (dependent states, cyclic coordinates) is
+  // chosen at P as linearize() chooses it at the scene's point, and the scene's point stays. One
+  // run of `maggi-gen sweep --linearize`: linearize() is linearize_at(the scene's point).
+  std::optional<LinearSystem> linearize_at(OperatingPoint P, Diagnostics& diags);
+
+  // Whether linearizers of one scene may run on threads of their own: not with conditions:, which
+  // are GiNaC expressions (GiNaC's reference counts are not atomic).
+  bool thread_safe() const;
 
   // The same at every value of the swept quantity (speed sweeps scale all speeds of the point
   // together; free values are re-solved from the previous point).

@@ -5,6 +5,7 @@
 
 #include "parse/limits.hpp"
 #include "parse/detail/yaml_message.hpp"
+#include "parse/detail/yaml_number.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -206,11 +207,9 @@ class SceneReader {
   }
 
   bool parse_number(const YAML::Node& n, double& out) const {
-    if (!n.IsScalar()) return false;
-    const std::string& s = n.Scalar();
-    char* end = nullptr;
-    out = std::strtod(s.c_str(), &end);
-    return !s.empty() && end == s.c_str() + s.size() && std::isfinite(out);
+    const auto d = detail::yaml_decimal(n);
+    if (d) out = *d;
+    return d && std::isfinite(*d);
   }
   bool number(const YAML::Node& n, double& out) {
     if (parse_number(n, out)) return true;
@@ -385,9 +384,13 @@ class SceneReader {
       else if (key == "atol") number(kv.second, spec.atol);
       else if (key == "step") number(kv.second, spec.step);
       else if (key == "max_steps") integer(kv.second, spec.max_steps);
-      else
+      else if (key == "max_step") {
+        if (number(kv.second, spec.max_step) && !(spec.max_step > 0))
+          error(at(kv.second), "max_step must be positive",
+                "the longest step an error-controlled method may take, e.g. max_step: 0.1 (omit it for the default)");
+      } else
         error(at(kv.first), "unknown key '" + key + "' in integrator",
-              "integrator keys: method, rtol, atol, step, max_steps");
+              "integrator keys: method, rtol, atol, step, max_steps, max_step");
     }
     if (!(spec.step >= 0))
       error(at(v), "step must be 0 (adaptive) or positive", "e.g. step: 0.01");

@@ -30,6 +30,7 @@ struct IntegratorSpec {
   double atol = 1e-11;
   double step = 0;  // > 0: fixed step (rounded down to divide the output interval); rk4 needs it
   long max_steps = 20'000'000;
+  double max_step = 0;  // > 0: the longest step an error-controlled method takes (RunSettings)
 };
 
 // A scene's `outputs:`, read with its `effects:` and `fixed:` by maggi::read_scene_request (the

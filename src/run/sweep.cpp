@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "parse/detail/yaml_message.hpp"
+#include "parse/detail/yaml_number.hpp"
 #include "run/report.hpp"
 #include "run/time_function.hpp"
 
@@ -65,7 +66,9 @@ class SweepReader {
     for (const auto& kv : sw) {
       const std::string key = kv.first.Scalar();
       const YAML::Node& v = kv.second;
-      if (key == "parameters" || key == "inputs" || key == "initial") {
+      if (key == "parameters" || key == "inputs" || key == "initial" || key == "operating_point") {
+        // operating_point: the state values of the point `sweep --linearize` linearizes about (the
+        // scene's operating_point: replaces initial: there, as for `linearize`)
         const auto target = key == "parameters" ? SweepAxis::Target::parameter
                             : key == "inputs"   ? SweepAxis::Target::input
                                                 : SweepAxis::Target::initial;
@@ -74,7 +77,11 @@ class SweepReader {
                 "e.g. " + key + ": {NAME: {from: 0.5, to: 2, n: 16}}");
           continue;
         }
-        for (const auto& axis : v) read_axis(target, axis.first, axis.second, spec);
+        for (const auto& axis : v) {
+          const std::size_t n = spec.axes.size();
+          read_axis(target, axis.first, axis.second, spec);
+          if (spec.axes.size() > n) spec.axes.back().operating_point = key == "operating_point";
+        }
       } else if (key == "samples") {
         samples_at = at(v);
         double d = 0;
@@ -97,7 +104,8 @@ class SweepReader {
           spec.lhs = v.Scalar() == "lhs";
       } else {
         error(at(kv.first), "unknown key '" + key + "' in sweep",
-              "sweep keys: parameters, inputs, initial (each NAME: a range), samples, seed, design");
+              "sweep keys: parameters, inputs, initial, operating_point (each NAME: a range), samples, seed, "
+              "design");
       }
     }
     const bool random = std::any_of(spec.axes.begin(), spec.axes.end(),
@@ -130,13 +138,13 @@ class SweepReader {
   }
   // a decimal number, or a constant expression (pi/4) as --set takes
   static bool parse_number(const YAML::Node& n, double& out) {
+    if (const auto d = detail::yaml_decimal(n)) {
+      out = *d;
+      return std::isfinite(out);
+    }
     if (!n.IsScalar()) return false;
-    const std::string& s = n.Scalar();
-    char* end = nullptr;
-    out = std::strtod(s.c_str(), &end);
-    if (!s.empty() && end == s.c_str() + s.size()) return std::isfinite(out);
     TimeFunction::ParseError pe;
-    const auto f = TimeFunction::parse(s, pe);
+    const auto f = TimeFunction::parse(n.Scalar(), pe);
     if (!f || f->depends_on_time()) return false;
     out = (*f)(0.0);
     return std::isfinite(out);
@@ -306,6 +314,7 @@ std::string number_text(double v) {
 }  // namespace
 
 std::string SweepAxis::column() const {
+  if (operating_point) return "operating_point." + name;
   return target == Target::initial ? "initial." + name : name;
 }
 
@@ -365,6 +374,8 @@ std::optional<SweepPlan> SweepPlan::make(SweepStudy spec, const Scene& scene, co
                                          const SpeedRows* speed_rows, Diagnostics& diags) {
   SweepPlan plan;
   const CompiledModel& m = *base.model;
+  const bool linearize = scene.purpose == ScenePurpose::linearize;
+  plan.linearize = linearize;
   const std::size_t before = diags.all().size();
   bool rebind = !scene.velocities.empty();
   for (const auto& nv : scene.initial) rebind = rebind || m.index_of_state(nv.name) < 0;
@@ -403,6 +414,12 @@ std::optional<SweepPlan> SweepPlan::make(SweepStudy spec, const Scene& scene, co
       i = m.index_of_state(a.name);
       // a model speed the formulation's state lacks (null space): bind_scene converts it per run
       if (i < 0) rebind = true;
+      if (linearize && !a.operating_point)
+        diags.error(a.at, "initial value '" + a.name + "': sweep --linearize has no initial state",
+                    "the state is the operating point's: sweep it under operating_point: (NAME: a range)");
+      else if (!linearize && a.operating_point)
+        diags.error(a.at, "operating_point: values are swept by sweep --linearize",
+                    "run maggi-gen sweep --linearize SCENE, or sweep the initial state under initial:");
     }
     plan.index.push_back(i);
   }
@@ -498,21 +515,49 @@ void SweepPlan::apply(long run, Problem& pb) const {
   pb.autonomous = is_autonomous(pb);
 }
 
+namespace {
+
+// Hands out the run ids [first, last) over threads (a shared counter): thread k runs
+// make_worker(k)(r) for each run r it takes; the calling thread reports progress when asked
+// (a thread of its own runs worker 0 then).
+template <class MakeWorker>
+void run_pool(long first, long last, std::size_t threads, const std::function<void(long)>& progress,
+              MakeWorker make_worker) {
+  std::atomic<long> next{first}, done{0};
+  const auto thread_main = [&](std::size_t k) {
+    auto work = make_worker(k);
+    for (long r; (r = next.fetch_add(1)) < last; done.fetch_add(1)) work(r);
+  };
+  std::vector<std::thread> pool;
+  for (std::size_t k = 1; k < threads; ++k) pool.emplace_back(thread_main, k);
+  if (!progress) {
+    thread_main(0);
+  } else {
+    pool.emplace_back(thread_main, std::size_t(0));
+    const long total = last - first;
+    while (done.load() < total) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(250));
+      progress(done.load());
+    }
+  }
+  for (auto& t : pool) t.join();
+}
+
+}  // namespace
+
 std::vector<SweepRun> run_sweep(const SweepPlan& plan, long first, long last,
                                 const std::vector<std::shared_ptr<const CompiledModel>>& models,
                                 const SweepRunOptions& options) {
   std::vector<SweepRun> results(std::size_t(std::max(0L, last - first)));
-  std::atomic<long> next{first}, done{0};
-  const auto worker = [&](std::shared_ptr<const CompiledModel> model) {
+  run_pool(first, last, models.size(), options.progress, [&](std::size_t k) {
     Problem pb = plan.base;  // this thread's: its own p, u, x0 and kernels
-    pb.model = std::move(model);
-    Trajectory<double> tr;
-    for (long r; (r = next.fetch_add(1)) < last; done.fetch_add(1)) {
+    pb.model = models[k];
+    return [&, pb, tr = Trajectory<double>()](long r) mutable {
       SweepRun& res = results[std::size_t(r - first)];
       const auto start = std::chrono::steady_clock::now();
       if (!plan.bind_errors.empty() && !plan.bind_errors[std::size_t(r)].empty()) {
         res.error = plan.bind_errors[std::size_t(r)];
-        continue;
+        return;
       }
       plan.apply(r, pb);
       try {
@@ -540,22 +585,41 @@ std::vector<SweepRun> run_sweep(const SweepPlan& plan, long first, long last,
             << csv_text(output_columns(pb, tr, plan.outputs), comments);
       }
       res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    }
-  };
-  std::vector<std::thread> pool;
-  for (std::size_t k = 1; k < models.size(); ++k) pool.emplace_back(worker, models[k]);
-  if (!options.progress) {
-    worker(models.front());
-  } else {
-    // the calling thread reports; a thread of its own runs the first model
-    pool.emplace_back(worker, models.front());
-    const long total = last - first;
-    while (done.load() < total) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(250));
-      options.progress(done.load());
-    }
-  }
-  for (auto& t : pool) t.join();
+    };
+  });
+  return results;
+}
+
+std::vector<SweepRun> run_linearize_sweep(const SweepPlan& plan, long first, long last,
+                                          std::vector<Linearizer>& linearizers,
+                                          const SweepRunOptions& options) {
+  std::vector<SweepRun> results(std::size_t(std::max(0L, last - first)));
+  run_pool(first, last, linearizers.size(), options.progress, [&](std::size_t k) {
+    Problem pb = plan.base;  // this thread's p, u, x0 (the linearizer holds its own model)
+    return [&, pb, lin = &linearizers[k]](long r) mutable {
+      SweepRun& res = results[std::size_t(r - first)];
+      const auto start = std::chrono::steady_clock::now();
+      if (!plan.bind_errors.empty() && !plan.bind_errors[std::size_t(r)].empty()) {
+        res.error = plan.bind_errors[std::size_t(r)];
+        return;
+      }
+      plan.apply(r, pb);
+      Diagnostics diags;
+      try {
+        if (auto sys = lin->linearize_at(OperatingPoint{pb.t0(), pb.x0, pb.p, pb.u}, diags)) {
+          res.eigenvalues = sorted_eigenvalues(sys->A);
+          res.stability = stability_of(res.eigenvalues);
+          res.ok = true;
+        } else {
+          for (const auto& d : diags.all())
+            if (d.severity == Severity::error) res.error += (res.error.empty() ? "" : "; ") + d.message;
+        }
+      } catch (const std::exception& e) {
+        res.error = e.what();
+      }
+      res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    };
+  });
   return results;
 }
 
@@ -563,6 +627,11 @@ std::string sweep_header_row(const SweepPlan& plan) {
   std::string s = "run";
   for (const auto& a : plan.spec.axes) s += "," + a.column();
   s += ",status";
+  if (plan.linearize) {
+    s += ",stability,max_re,n_eigenvalues";
+    for (std::size_t k = 1; k <= plan.eigenvalue_columns; ++k) s += fmt::format(",re_{},im_{}", k, k);
+    return s + ",wall_s\n";
+  }
   for (const auto& n : plan.state_names) s += ",final." + n;
   return s + ",max_residual,energy_drift,rhs_evals,steps,wall_s\n";
 }
@@ -572,6 +641,19 @@ std::string sweep_row(const SweepPlan& plan, long run, const SweepRun& r) {
   std::string s = fmt::format("{}", run);
   for (std::size_t a = 0; a < A; ++a) s += "," + number_text(plan.design[std::size_t(run) * A + a]);
   s += "," + (r.ok ? std::string("ok") : csv_field("error: " + r.error));
+  if (plan.linearize) {
+    if (r.ok)
+      s += fmt::format(",{},{},{}", name_of(r.stability),
+                       r.eigenvalues.empty() ? std::string() : number_text(r.eigenvalues.front().real()),
+                       r.eigenvalues.size());
+    else
+      s += ",,,";
+    for (std::size_t k = 0; k < plan.eigenvalue_columns; ++k)
+      s += k < r.eigenvalues.size()
+               ? "," + number_text(r.eigenvalues[k].real()) + "," + number_text(r.eigenvalues[k].imag())
+               : std::string(",,");
+    return s + fmt::format(",{:.6f}\n", r.wall_s);
+  }
   for (std::size_t i = 0; i < plan.state_names.size(); ++i)
     s += "," + (r.ok ? number_text(r.final_state[i]) : std::string());
   s += "," + (r.ok ? number_text(r.max_residual) : std::string());

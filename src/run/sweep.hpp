@@ -12,6 +12,7 @@
 
 #include "diag/diagnostics.hpp"
 #include "run/integrate.hpp"
+#include "run/linearize.hpp"
 #include "run/scene.hpp"
 
 namespace maggi::run {
@@ -27,7 +28,8 @@ struct SweepAxis {
   Kind kind = Kind::grid;
   std::vector<double> values;  // grid
   double a = 0, b = 0;         // normal: mean, sd; uniform: lower, upper
-  std::string column() const;  // "m", "X", "initial.w"
+  bool operating_point = false;  // initial: given under operating_point: (sweep --linearize)
+  std::string column() const;    // "m", "X", "initial.w", "operating_point.spin_rate"
 };
 
 struct SweepStudy {
@@ -57,6 +59,9 @@ struct SweepRun {
   double max_residual = 0;          // NaN: the header has no residual code
   double energy_drift = 0;          // max |E - E(0)| over the outputs; NaN: no energy code
   long rhs_evals = 0, steps = 0;
+  // sweep --linearize: the eigenvalues of the run's reduced A (sorted_eigenvalues) and what they say
+  std::vector<std::complex<double>> eigenvalues;
+  Stability stability = Stability::marginal;
   double wall_s = 0;
 };
 
@@ -74,6 +79,11 @@ struct SweepPlan {
   std::vector<std::string> bind_errors;  // when rebound: per run, empty or why its state did not bind
   std::vector<std::string> state_names;
   bool has_residuals = false, has_energy = false;
+  // sweep --linearize (the scene loaded for linearize): each run is a linearization about the
+  // run's point, not an integration; the table has eigenvalue_columns (re, im) pairs, the most any
+  // run has (set by the caller from the results of every rank before the rows are written)
+  bool linearize = false;
+  std::size_t eigenvalue_columns = 0;
 
   static std::optional<SweepPlan> make(SweepStudy spec, const Scene& scene, const Problem& base,
                                        const RunSettings& rs, const maggi::Specialization* sp,
@@ -98,10 +108,20 @@ std::vector<SweepRun> run_sweep(const SweepPlan& plan, long first, long last,
                                 const std::vector<std::shared_ptr<const CompiledModel>>& models,
                                 const SweepRunOptions& options);
 
+// sweep --linearize: the plan's runs [first, last), each linearized as `maggi-gen linearize` does
+// (Linearizer::linearize_at the run's state, parameters and inputs), one linearizer per thread
+// (made before, each on its own model of one code, like run_sweep's); a point that is not steady
+// (or whose Newton fails, ...) is recorded with the linearizer's message and the others go on.
+std::vector<SweepRun> run_linearize_sweep(const SweepPlan& plan, long first, long last,
+                                          std::vector<Linearizer>& linearizers,
+                                          const SweepRunOptions& options);
+
 // The table: a header row, then one row per run: run, the varied values, status (ok, or the error
 // in quotes), final.STATE..., max_residual, energy_drift, rhs_evals, steps, wall_s (last, the only
-// column that differs between reruns). Numbers as the shortest text that reads back to the same
-// double.
+// column that differs between reruns); with --linearize: run, the varied values, status,
+// stability, max_re, n_eigenvalues, re_1, im_1, ..., re_K, im_K (K = eigenvalue_columns; a run
+// with fewer leaves the rest empty), wall_s. Numbers as the shortest text that reads back to the
+// same double.
 std::string sweep_header_row(const SweepPlan& plan);
 std::string sweep_row(const SweepPlan& plan, long run, const SweepRun& r);
 

@@ -38,7 +38,7 @@ int sweep_body(int argc, char** argv, const mpi::World& world) {
   SessionRequest req;
   std::string csv_path, traj_dir;
   int threads = 0;
-  bool progress_flag = false, quiet = false;
+  bool progress_flag = false, quiet = false, linearize = false;
   app.set_version_flag("--version", std::string("maggi-gen ") + maggi::kVersion);
   app.footer(
       std::string(kExitCodesHelp) +
@@ -54,6 +54,9 @@ int sweep_body(int argc, char** argv, const mpi::World& world) {
                  "write each run's outputs (the scene's outputs:) as DIR/run_NNNNNN.csv");
   app.add_flag("--progress", progress_flag,
                "show the progress line on stderr even when it is not a terminal");
+  app.add_flag("--linearize", linearize,
+               "linearize each run about its point as `maggi-gen linearize` does (the scene's operating_point:, "
+               "swept under sweep: operating_point:) and tabulate the eigenvalues instead of integrating");
   app.add_option("--backend", req.backend, "auto, compiled or interpreted (as simulate)");
   app.add_flag("-q,--quiet", quiet, "no summary");
   try {
@@ -62,6 +65,15 @@ int sweep_body(int argc, char** argv, const mpi::World& world) {
     return app.exit(e) == 0 ? kOk : kUsage;
   }
   const bool root = world.rank == 0;
+  if (linearize) {
+    if (!traj_dir.empty()) {
+      if (root)
+        std::cerr << "error: --trajectories writes integrated runs; --linearize integrates none\n"
+                  << "  hint: drop one of them\n";
+      return kUsage;
+    }
+    req.purpose = ScenePurpose::linearize;  // the operating_point: is the state, the header has residuals
+  }
 
   // Rank 0 opens the session first (derivation, compile cache); the others then open it with rank
   // 0's backend, so every rank runs the same kernels (an `auto` rank must not find an object that
@@ -85,7 +97,7 @@ int sweep_body(int argc, char** argv, const mpi::World& world) {
   Scene& sc = session->scene;
   const Problem& pb = session->problem;
   const RunSettings rs = RunSettings::from(sc);
-  if (rs.method == Method::rk4 && !(rs.step > 0)) {
+  if (!linearize && rs.method == Method::rk4 && !(rs.step > 0)) {
     if (root)
       std::cerr << sc.path << ": error: rk4 is a fixed-step method and needs a step size\n"
                 << "  hint: add step: under integrator:\n";
@@ -123,14 +135,40 @@ int sweep_body(int argc, char** argv, const mpi::World& world) {
     models.push_back(std::move(m));
   }
 
+  // --linearize: one linearizer per model (made here: the operating_point: request is resolved
+  // symbolically); conditions: are GiNaC expressions, evaluated on one thread only
+  std::vector<Linearizer> linearizers;
+  if (linearize) {
+    for (std::size_t k = 0; k < models.size(); ++k) {
+      Problem pk = plan->base;
+      pk.model = models[k];
+      auto lin = Linearizer::make(sc, pk, diags);
+      if (!lin) {
+        if (root) std::cerr << format(diags);
+        return kBadInput;
+      }
+      linearizers.push_back(std::move(*lin));
+      if (!linearizers.front().thread_safe()) break;
+    }
+    if (linearizers.size() < models.size()) {
+      if (root)
+        std::cerr << sc.path << ": note: the operating point's conditions: are symbolic expressions "
+                  << "(GiNaC, not thread-safe): the runs use 1 thread per process\n";
+      threads = 1;
+      models.resize(1);
+    }
+  }
+
   const long runs = plan->runs();
   // static blocks by run id: rank r runs [N r / K, N (r + 1) / K), so rank order is run order
   const long first = runs * world.rank / world.size, last = runs * (world.rank + 1) / world.size;
   const std::string formulation =
       session->formulation_choice.empty() ? pb.model->formulation_kind : session->formulation_choice;
   const std::vector<std::string> comments{
-      fmt::format("maggi-gen {} sweep {}: model {}", maggi::kVersion, sc.path, pb.model->name),
-      "formulation " + formulation, "method " + describe(rs), "backend " + session->backend};
+      fmt::format("maggi-gen {} sweep {}{}: model {}", maggi::kVersion, linearize ? "--linearize " : "",
+                  sc.path, pb.model->name),
+      "formulation " + formulation, linearize ? "linearization about each run's operating point" : "method " + describe(rs),
+      "backend " + session->backend};
   SweepRunOptions options;
   if (!traj_dir.empty()) {
     std::error_code ec;
@@ -155,8 +193,14 @@ int sweep_body(int argc, char** argv, const mpi::World& world) {
       std::fflush(stderr);
     };
   }
-  const auto results = run_sweep(*plan, first, last, models, options);
+  const auto results = linearize ? run_linearize_sweep(*plan, first, last, linearizers, options)
+                                 : run_sweep(*plan, first, last, models, options);
   if (show) std::fprintf(stderr, "\n");
+  if (linearize) {  // the table's eigenvalue columns: the most any run of any rank has
+    int most = 0;
+    for (const auto& r : results) most = std::max(most, int(r.eigenvalues.size()));
+    plan->eigenvalue_columns = std::size_t(mpi::max_over_ranks(most, world));
+  }
 
   std::string mine;
   long failed = 0, rhs = 0;
@@ -174,20 +218,27 @@ int sweep_body(int argc, char** argv, const mpi::World& world) {
 
   std::string table;
   for (const auto& c : comments) table += "# " + c + "\n";
-  table += fmt::format(
-      "# {} runs ({}); final.*: the state at t_end; max_residual: the largest constraint residual over "
-      "the outputs; energy_drift: max |E - E(0)|, E = T + V; wall_s: this run's time (the one column "
-      "that differs between reruns)\n",
-      runs, [&] {
-        std::string d;
-        for (const auto& a : plan->spec.axes)
-          if (a.kind == SweepAxis::Kind::grid)
-            d += fmt::format("{}{} x {}", d.empty() ? "" : ", ", a.column(), a.values.size());
-        if (plan->spec.samples > 0)
-          d += fmt::format("{}{} samples ({}, seed {})", d.empty() ? "" : "; ", plan->spec.samples,
-                           plan->spec.lhs ? "Latin hypercube" : "random", plan->spec.seed);
-        return d;
-      }());
+  std::string design;
+  for (const auto& a : plan->spec.axes)
+    if (a.kind == SweepAxis::Kind::grid)
+      design += fmt::format("{}{} x {}", design.empty() ? "" : ", ", a.column(), a.values.size());
+  if (plan->spec.samples > 0)
+    design += fmt::format("{}{} samples ({}, seed {})", design.empty() ? "" : "; ", plan->spec.samples,
+                          plan->spec.lhs ? "Latin hypercube" : "random", plan->spec.seed);
+  if (linearize)
+    table += fmt::format(
+        "# {} runs ({}), each linearized about its point as maggi-gen linearize does; re_k, im_k: the "
+        "eigenvalues of the reduced A, real part descending, then imaginary part descending (a conjugate "
+        "pair as two); max_re = re_1; stability: unstable if max_re > 1e-6 max(1, |lambda|), stable if "
+        "below -that, else marginal; status error: the point's linearization failed (e.g. not a steady "
+        "motion); wall_s: this run's time (the one column that differs between reruns)\n",
+        runs, design);
+  else
+    table += fmt::format(
+        "# {} runs ({}); final.*: the state at t_end; max_residual: the largest constraint residual over "
+        "the outputs; energy_drift: max |E - E(0)|, E = T + V; wall_s: this run's time (the one column "
+        "that differs between reruns)\n",
+        runs, design);
   table += sweep_header_row(*plan);
   for (const auto& p : parts) table += p;
   if (csv_path.empty()) {
@@ -206,11 +257,12 @@ int sweep_body(int argc, char** argv, const mpi::World& world) {
     auto& out = csv_path.empty() ? std::cerr : std::cout;
     out << fmt::format("sweep {} (model {}, {} states)\n", sc.path, pb.model->name, pb.model->n_state)
         << fmt::format("  backend   {}: {}\n", session->backend, session->backend_reason)
-        << fmt::format("  method    {}\n", describe(rs))
+        << fmt::format("  method    {}\n", linearize ? "linearize (the scene's operating_point:)" : describe(rs))
         << fmt::format("  runs      {} ({} ok, {} failed) on {} rank{} x {} thread{}\n", runs, runs - failed,
                        failed, world.size, world.size > 1 ? "s" : "", threads, threads > 1 ? "s" : "")
-        << fmt::format("  work      {} rhs evaluations, {:.3f} s, {:.1f} runs/s\n", rhs, wall,
-                       double(runs) / wall);
+        << (linearize ? fmt::format("  work      {:.3f} s, {:.1f} runs/s\n", wall, double(runs) / wall)
+                      : fmt::format("  work      {} rhs evaluations, {:.3f} s, {:.1f} runs/s\n", rhs, wall,
+                                    double(runs) / wall));
     if (!csv_path.empty()) out << fmt::format("  wrote     {} ({} rows)\n", csv_path, runs);
   }
   return failed == runs ? kIntegrationFailed : kOk;

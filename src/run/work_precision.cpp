@@ -186,6 +186,7 @@ std::vector<WorkPrecisionRow> sweep(const Scene& sc, const Problem& pb, const Re
     if (opt.long_double && is_cvode(m)) continue;  // SUNDIALS is built for double only
     for (RunSettings rs : settings_for(sc, pb, m)) {
       rs.max_steps = sc.integrator.max_steps;
+      rs.max_step = sc.integrator.max_step;  // 0: rkf78's free steps stop at the output spacing
       rs.free_steps = true;  // the output grid does not limit any method's step (issue 18 item 1)
       // the scene's drift control applies to every row (the reference, a tight long-double run,
       // is left unstabilized: on the exact solution the corrections vanish)

@@ -6,7 +6,16 @@
 #   failing   a run that fails in the middle is recorded with its error; the others complete
 #   design    LHS strata, log grids, the product's order, the normal draws' moments
 #   errors    malformed sweep: sections give located errors (file:line:col, a hint), exit 1
-#   mpi       mpirun -n 2 gives the 1-thread table byte for byte but the wall_s column
+#   mpi       mpirun -n 2 gives the 1-thread table byte for byte but the wall_s column (and the
+#             --linearize table too)
+#   linearize_point      sweep --linearize: a row's eigenvalues equal `maggi-gen linearize` of that
+#                        point bit for bit (its -o CSV, the same shortest round-trip text)
+#   linearize_threshold  the rolling disk's upright stability threshold (2.55734237050889, README
+#                        "Linear stability") lies between the sweep's last unstable and first
+#                        non-unstable row
+#   linearize_threads    --threads 1, 2 and 5 give the same --linearize table
+#   linearize_failing    a point that is not a steady motion is recorded with linearize's message;
+#                        the others complete
 # Usage: sweep.sh CASE MAGGI_GEN SOURCE_DIR [MPIRUN]
 set -u
 case=$1 gen=$2 src=$3 mpirun=${4:-mpirun}
@@ -31,6 +40,29 @@ outputs: [state, energy, residuals]
 integrator: {method: dopri5, rtol: 1e-10, atol: 1e-13}
 EOF
   [ -t 0 ] || cat >>"$1"
+}
+
+# The thin disk rolling upright (rolling_disk_upright.yaml) at lean THETA and spin SPIN, with the
+# sweep: section from stdin if any.
+disk_scene() {  # disk_scene FILE THETA SPIN
+  cat >"$1" <<EOF
+model: $src/models/rolling_disk.yaml
+parameters: {m: 1.0, r: 0.5, g: 9.81}
+operating_point:
+  coordinates: {x: 0, y: 0, psi: 0, theta: $2, phi: 0}
+  speeds: {yaw_rate: 0, lean_rate: 0, spin_rate: $3}
+EOF
+  [ -t 0 ] || cat >>"$1"
+}
+
+disk_sweep_scene() {  # spin rates across the threshold, two radii (the threshold is sqrt(g / (3 r)))
+  disk_scene "$dir/disk.yaml" 0 10 <<EOF
+sweep:
+  parameters:
+    r: {values: [0.5, 0.4]}
+  operating_point:
+    spin_rate: {from: 2.5, to: 2.6, n: 11}
+EOF
 }
 
 sweep_scene() {
@@ -199,7 +231,95 @@ mpi)
   "$mpirun" -n 3 --oversubscribe --allow-run-as-root "$gen" sweep "$dir/sweep.yaml" --backend compiled --threads 2 -o "$dir/mpi3.csv" \
     >"$dir/out" 2>&1 || fail "mpirun -n 3: $(cat "$dir/out")"
   diff <(strip_wall "$dir/t1.csv") <(strip_wall "$dir/mpi3.csv") || fail "3 ranks and 1 thread differ"
-  echo "mpirun -n 2 and -n 3 give the 1-thread table"
+  # sweep --linearize: the same
+  disk_sweep_scene
+  "$gen" sweep "$dir/disk.yaml" --linearize --backend compiled --threads 1 -o "$dir/l1.csv" -q || fail "--linearize --threads 1"
+  "$mpirun" -n 2 --oversubscribe --allow-run-as-root "$gen" sweep "$dir/disk.yaml" --linearize --backend compiled --threads 1 \
+    -o "$dir/lmpi.csv" >"$dir/out" 2>&1 || fail "mpirun -n 2 --linearize: $(cat "$dir/out")"
+  diff <(strip_wall "$dir/l1.csv") <(strip_wall "$dir/lmpi.csv") || fail "--linearize: 2 ranks and 1 thread differ"
+  echo "mpirun -n 2 and -n 3 give the 1-thread table (and -n 2 the --linearize one)"
+  ;;
+linearize_point)
+  # compile once (the linearize command takes the backend auto: then the cached object)
+  disk_sweep_scene
+  "$gen" sweep "$dir/disk.yaml" --linearize --backend compiled --threads 2 -o "$dir/l.csv" -q || fail "sweep --linearize"
+  header=$(grep -v '^#' "$dir/l.csv" | head -1)
+  [ "$header" = "run,r,operating_point.spin_rate,status,stability,max_re,n_eigenvalues,re_1,im_1,re_2,im_2,re_3,im_3,re_4,im_4,wall_s" ] ||
+    fail "header row: $header"
+  [ "$(grep -vc '^#' "$dir/l.csv")" -eq 23 ] || fail "expected 22 runs and a header: $(cat "$dir/l.csv")"
+  for run in 0 5 13 21; do
+    line=$(grep -v '^#' "$dir/l.csv" | awk -F, -v r=$run '$1 == r')
+    IFS=, read -r id r spin status stab maxre n eig <<<"$line"
+    [ "$status" = ok ] || fail "run $run: $line"
+    eig=${eig%,*}  # without wall_s
+    # the same point as a scene of its own; linearize's sweep CSV starts at the scene's point itself
+    # (a speed sweep scales the point's speeds by v / spin_rate = 1: the same doubles)
+    disk_scene "$dir/one.yaml" 0 "$spin" </dev/null
+    sed -i "s/r: 0.5,/r: $r,/" "$dir/one.yaml"
+    end=$(awk -v v="$spin" 'BEGIN { printf "%.17g", v + 1 }')
+    "$gen" linearize "$dir/one.yaml" -q --sweep "spin_rate=$spin:$end:2" -o "$dir/one.csv" >"$dir/out" 2>&1 ||
+      fail "linearize of run $run: $(cat "$dir/out")"
+    first=$(grep -v '^#' "$dir/one.csv" | sed -n 2p)
+    [ "${first%%,*}" = "$spin" ] || fail "linearize's first point ${first%%,*} is not $spin"
+    [ "$eig" = "${first#*,}" ] || fail "run $run: sweep $eig, linearize ${first#*,}"
+    [ "$maxre" = "${eig%%,*}" ] || fail "run $run: max_re $maxre is not re_1 of $eig"
+    [ "$n" = 4 ] || fail "run $run: $n eigenvalues"
+  done
+  echo "sweep --linearize rows equal linearize bit for bit (runs 0, 5, 13, 21)"
+  ;;
+linearize_threshold)
+  disk_sweep_scene
+  "$gen" sweep "$dir/disk.yaml" --linearize --threads 2 -o "$dir/l.csv" -q || fail "sweep --linearize"
+  # r = 0.5 (runs 0..10): every row below the threshold unstable (a real eigenvalue > 0), every row
+  # above it marginal (the conservative disk's undamped oscillation: Re = 0 to rounding, within the
+  # 1e-6 |lambda| of the classification); the bracket is one grid step (0.01) wide
+  grep -v '^#' "$dir/l.csv" | awk -F, -v c=2.55734237050889 'NR > 1 && $2 == 0.5 {
+      if ($5 == "unstable") { n_u++; if ($3 > lo) lo = $3; if ($3 > c) bad = 1 }
+      else if ($5 == "marginal") { n_m++; if (hi == "" || $3 < hi) hi = $3; if ($3 < c) bad = 1 }
+      else bad = 1 }
+    END { print "unstable up to " lo ", marginal from " hi " (threshold " c ")";
+          exit !(!bad && n_u == 6 && n_m == 5 && lo < c && c < hi && hi - lo < 0.0100001) }' ||
+    fail "threshold not bracketed: $(cat "$dir/l.csv")"
+  # r = 0.4: the threshold moves to sqrt(9.81 / 1.2) = 2.859, above the whole grid: all unstable
+  [ "$(grep -v '^#' "$dir/l.csv" | awk -F, '$2 == 0.4 && $5 == "unstable"' | wc -l)" -eq 11 ] ||
+    fail "r = 0.4 rows: $(grep ',0.4,' "$dir/l.csv")"
+  echo "the rolling disk's threshold 2.55734237050889 lies between the unstable and marginal rows"
+  ;;
+linearize_threads)
+  disk_sweep_scene
+  for t in 1 2 5; do
+    "$gen" sweep "$dir/disk.yaml" --linearize --backend interpreted --threads $t -o "$dir/t$t.csv" -q || fail "--threads $t"
+  done
+  diff <(strip_wall "$dir/t1.csv") <(strip_wall "$dir/t2.csv") || fail "1 and 2 threads differ"
+  diff <(strip_wall "$dir/t1.csv") <(strip_wall "$dir/t5.csv") || fail "1 and 5 threads differ"
+  [ "$(grep -c ',ok,' "$dir/t1.csv")" -eq 22 ] || fail "not every run is ok: $(cat "$dir/t1.csv")"
+  echo "--linearize tables identical for 1, 2 and 5 threads"
+  ;;
+linearize_failing)
+  # leaning by 0.3 without turning is no steady motion (the disk falls): run 1 of 3 fails with
+  # linearize's message, runs 0 and 2 (upright) complete; an initial: axis is refused under --linearize
+  disk_scene "$dir/fail.yaml" 0 10 <<EOF
+sweep:
+  operating_point:
+    theta: {values: [0, 0.3, 0]}
+    spin_rate: {values: [10]}
+EOF
+  "$gen" sweep "$dir/fail.yaml" --linearize --threads 2 -o "$dir/f.csv" >"$dir/out" 2>"$dir/err"
+  code=$?
+  [ $code -eq 0 ] || fail "exit $code with one failed run of 3: $(cat "$dir/err")"
+  grep -q 'warning: 1 of 3 runs failed' "$dir/err" || fail "no warning: $(cat "$dir/err")"
+  grep -v '^#' "$dir/f.csv" | awk -F, 'NR == 2 && $4 == "ok" { a = 1 }
+    NR == 3 && $4 ~ /^"error: the operating point is not a steady motion: / { b = 1 }
+    NR == 4 && $4 == "ok" && $5 == "marginal" { c = 1 } END { exit !(a && b && c) }' || fail "rows: $(cat "$dir/f.csv")"
+  disk_scene "$dir/bad.yaml" 0 10 <<EOF
+sweep:
+  initial:
+    spin_rate: {values: [10]}
+EOF
+  "$gen" sweep "$dir/bad.yaml" --linearize -o "$dir/bad.csv" -q >"$dir/out" 2>&1
+  [ $? -eq 1 ] && grep -q "bad.yaml:8:5: error: initial value 'spin_rate': sweep --linearize has no initial state" "$dir/out" ||
+    fail "initial: under --linearize: $(cat "$dir/out")"
+  echo "the failing point is recorded: $(grep -v '^#' "$dir/f.csv" | sed -n 3p | cut -c1-140)"
   ;;
 *) fail "unknown case $case" ;;
 esac

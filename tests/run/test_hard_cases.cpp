@@ -169,3 +169,42 @@ TEST_CASE("rolling_disk_long: the disk wobbles nearly upright for 10^4 time unit
   CHECK(lean_max < 0.06);
   CHECK(turns > 100);
 }
+
+TEST_CASE("sled_long: rkf78's free steps stop at the output spacing and meet 100 x the tolerance",
+          "[hard_cases]") {
+  // Fehlberg's error estimate 41/840 (k1 + k11 - k12 - k13) h vanishes on quadratures, and the
+  // heading and position of this motion nearly are (v, w almost constant): with unlimited free
+  // steps rkf78 took steps of hundreds of time units and missed the closed form by 2e2 .. 6e3 at
+  // every tolerance (work-precision, before RunSettings::max_step). With the default limit (the
+  // output spacing, 1 here) the error is the free steps' truncation, and the bound is 100 x the
+  // tolerance (rtol = atol = tol) at two tolerances.
+  Scene sc;
+  const Problem pb = bound_scene("models/scenes/sled_long.yaml", emitted_model("models/sled.yaml"), &sc);
+  std::string why;
+  const Reference ref = make_reference(sc, pb, &why);
+  INFO(why);
+  REQUIRE(ref.kind.rfind("analytic free_sled", 0) == 0);
+  for (const double tol : {1e-6, 1e-8}) {
+    RunSettings rs;
+    rs.method = Method::rkf78;
+    rs.rtol = rs.atol = tol;
+    rs.free_steps = true;  // as work-precision runs every method
+    REQUIRE(max_step_for(rs, pb.times) == 1.0);
+    Trajectory<double> tr;
+    const RunStats st = integrate(pb, rs, tr);
+    const double err = max_error_from(tr, ref, 0);
+    INFO("rkf78 free steps, tol " << tol << ": " << st.steps << " steps, max |x - closed form| " << err);
+    CHECK(st.steps >= 10000);  // no step longer than 1 over 10^4 units
+    CHECK(err < 100 * tol);
+    WARN("sled_long rkf78 free steps, tol " << tol << ": " << st.steps << " steps, " << st.rhs_evals
+                                            << " rhs, max |x - closed form| " << err);
+  }
+  // the scene key overrides the default (a shorter limit: more steps)
+  RunSettings rs;
+  rs.method = Method::rkf78;
+  rs.rtol = rs.atol = 1e-8;
+  rs.free_steps = true;
+  rs.max_step = 0.5;
+  Trajectory<double> tr;
+  CHECK(integrate(pb, rs, tr).steps >= 20000);
+}
