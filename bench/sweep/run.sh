@@ -6,23 +6,28 @@
 #     hand-written sleigh rhs (/work/shared/anchors/scipy/work_precision_sled.py; a subset timed),
 # and a 64-rank projection from the measured per-run cost, start-up and bytes gathered per run.
 # A benchmark, not a test: it checks only that the three tables agree (but wall_s).
-#   bench/sweep/run.sh [--build-dir build] [--simulate-loop K] [--scipy-runs K]
+# and an eigenvalue study: 1,000 linearizations of the upright rolling disk (rolling_disk_linearize.yaml)
+# through `maggi-gen sweep --linearize` at 1 and 2 threads (and 2 MPI ranks), beside one
+# `maggi-gen linearize --sweep spin_rate=0.1:10:1000` process (1,000 points of one radius: the same
+# linearizations plus its branch following and root finding for the critical values).
+#   bench/sweep/run.sh [--build-dir build] [--simulate-loop K] [--scipy-runs K] [--eigen-only]
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-build=build loop=10 scipy=300
+build=build loop=10 scipy=300 eigen_only=0
 while [ $# -gt 0 ]; do
   case $1 in
     --build-dir) build=$2; shift 2 ;;
     --simulate-loop) loop=$2; shift 2 ;;
     --scipy-runs) scipy=$2; shift 2 ;;
+    --eigen-only) eigen_only=1; shift ;;
     *) echo "unknown option $1" >&2; exit 2 ;;
   esac
 done
 cmake --build "$build" --target maggi-gen --parallel 2 >/dev/null
-exec /usr/bin/python3 - "$build/maggi-gen" "$loop" "$scipy" <<'PY'
+exec /usr/bin/python3 - "$build/maggi-gen" "$loop" "$scipy" "$eigen_only" <<'PY'
 import math, os, re, shutil, subprocess, sys, tempfile, time
 
-gen, loop, scipy_runs = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
+gen, loop, scipy_runs, eigen_only = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), sys.argv[4] == "1"
 work = tempfile.mkdtemp(prefix="sweep_bench.")
 env = dict(os.environ, MAGGI_CACHE_DIR=os.path.join(work, "cache"))
 mpirun = shutil.which("mpirun")
@@ -52,7 +57,8 @@ def one_run_scene(scene):
 
 results = []
 print(f"load before: {os.popen('uptime').read().strip()}")
-for scene, study in [("bench/sweep/sled.yaml", "sled"), ("bench/sweep/ntrailer_N8.yaml", "ntrailer N = 8")]:
+studies = [] if eigen_only else [("bench/sweep/sled.yaml", "sled"), ("bench/sweep/ntrailer_N8.yaml", "ntrailer N = 8")]
+for scene, study in studies:
     timed([gen, "simulate", scene, "--backend", "compiled", "-q"])  # compile once (not timed)
     out = {k: os.path.join(work, f"{study[:4]}_{k}.csv") for k in ["t1", "t2", "mpi"]}
     w1 = timed([gen, "sweep", scene, "--backend", "compiled", "--threads", "1", "-o", out["t1"], "-q"])
@@ -114,7 +120,47 @@ print((time.perf_counter() - t0) / len(pts), nfev / len(pts))
         r["rhs_per_run"] = sum(int(l.split(",")[-3]) for l in data) / n
     results.append(r)
 
+# The eigenvalue study: sweep --linearize at 1 and 2 threads (and 2 ranks) against one linearize
+# process sweeping 1,000 spin rates of one radius (its own timer: the linearizations, the branch
+# following and the critical values' root finding, without the process start-up)
+eig = {}
+scene = "bench/sweep/rolling_disk_linearize.yaml"
+timed([gen, "sweep", scene, "--linearize", "--backend", "compiled", "--threads", "1", "-o", os.path.join(work, "e0.csv"), "-q"])  # compile
+for k in ["t1", "t2", "mpi"]:
+    eig[k] = os.path.join(work, f"eig_{k}.csv")
+eig["w1"] = timed([gen, "sweep", scene, "--linearize", "--backend", "compiled", "--threads", "1", "-o", eig["t1"], "-q"])
+eig["w2"] = timed([gen, "sweep", scene, "--linearize", "--backend", "compiled", "--threads", "2", "-o", eig["t2"], "-q"])
+assert strip_wall(eig["t2"]) == strip_wall(eig["t1"]), "1- and 2-thread eigenvalue tables differ"
+eig["wm"] = math.nan
+if mpirun:
+    eig["wm"] = timed([mpirun, "-n", "2", "--oversubscribe", "--allow-run-as-root", "-x", "MAGGI_CACHE_DIR", gen, "sweep",
+                       scene, "--linearize", "--backend", "compiled", "--threads", "1", "-o", eig["mpi"], "-q"])
+    assert strip_wall(eig["mpi"]) == strip_wall(eig["t1"]), "MPI and 1-thread eigenvalue tables differ"
+edata = rows(eig["t1"])[1:]
+eig["n"] = len(edata)
+eig["per_run"] = sum(float(l.rsplit(",", 1)[1]) for l in edata) / len(edata)
+eig["stab"] = {c: sum(1 for l in edata if f",ok,{c}," in l) for c in ["stable", "marginal", "unstable"]}
+t0 = time.perf_counter()
+p = subprocess.run([gen, "linearize", "models/scenes/linearize/rolling_disk_upright.yaml", "-q",
+                    "--sweep", "spin_rate=0.1:10:1000"], env=env, capture_output=True, text=True, check=True)
+eig["lin_wall"] = time.perf_counter() - t0
+eig["lin_s"] = float(re.search(r"1000 points, \d+ branches: ([0-9.]+) s", p.stdout).group(1))
+eig["lin_crit"] = re.search(r"critical  spin_rate = ([0-9.]+)", p.stdout).group(1)
+
 print(f"load after: {os.popen('uptime').read().strip()}")
+print()
+print(f"eigenvalue study: {eig['n']} runs of sweep --linearize (rolling disk, 10 radii x 100 spin rates; "
+      f"{eig['stab']['unstable']} unstable, {eig['stab']['marginal']} marginal, {eig['stab']['stable']} stable)")
+print(f"| sweep --linearize 1 thread | 2 threads | 2 MPI ranks | per run (rows' wall_s, 1 thread) | "
+      f"linearize --sweep (1,000 points, one process) |")
+print("|---|---|---|---|---|")
+print(f"| {eig['n'] / eig['w1']:.0f} runs/s ({eig['w1']:.2f} s) | {eig['n'] / eig['w2']:.0f} runs/s ({eig['w2']:.2f} s) | "
+      f"{eig['n'] / eig['wm']:.0f} runs/s ({eig['wm']:.2f} s) | {eig['per_run'] * 1e6:.0f} us | "
+      f"{1000 / eig['lin_wall']:.0f} points/s whole process ({eig['lin_wall']:.2f} s; its sweep timer {eig['lin_s']:.3f} s "
+      f"= {eig['lin_s'] * 1e3:.0f} us a point with branch following and the critical value {eig['lin_crit']}) |")
+if eigen_only:
+    shutil.rmtree(work)
+    sys.exit(0)
 print()
 print("| study | runs | 1 thread | 2 threads | 2 MPI ranks | simulate loop (extrapolated) | sweep 1 thread / loop |")
 print("|---|---|---|---|---|---|---|")

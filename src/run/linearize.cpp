@@ -725,7 +725,9 @@ std::optional<LinearSystem> Linearizer::linearize_at(OperatingPoint P, Diagnosti
   return L;
 }
 
-bool Linearizer::thread_safe() const { return impl_->conditions.empty(); }
+bool Linearizer::thread_safe() const {
+  return impl_->conditions.empty();
+}
 
 // ---- modes ----------------------------------------------------------------------------------
 

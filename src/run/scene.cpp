@@ -387,7 +387,8 @@ class SceneReader {
       else if (key == "max_step") {
         if (number(kv.second, spec.max_step) && !(spec.max_step > 0))
           error(at(kv.second), "max_step must be positive",
-                "the longest step an error-controlled method may take, e.g. max_step: 0.1 (omit it for the default)");
+                "the longest step an error-controlled method may take, e.g. max_step: 0.1 (omit it for the "
+                "default)");
       } else
         error(at(kv.first), "unknown key '" + key + "' in integrator",
               "integrator keys: method, rtol, atol, step, max_steps, max_step");

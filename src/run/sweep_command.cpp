@@ -54,9 +54,10 @@ int sweep_body(int argc, char** argv, const mpi::World& world) {
                  "write each run's outputs (the scene's outputs:) as DIR/run_NNNNNN.csv");
   app.add_flag("--progress", progress_flag,
                "show the progress line on stderr even when it is not a terminal");
-  app.add_flag("--linearize", linearize,
-               "linearize each run about its point as `maggi-gen linearize` does (the scene's operating_point:, "
-               "swept under sweep: operating_point:) and tabulate the eigenvalues instead of integrating");
+  app.add_flag(
+      "--linearize", linearize,
+      "linearize each run about its point as `maggi-gen linearize` does (the scene's operating_point:, "
+      "swept under sweep: operating_point:) and tabulate the eigenvalues instead of integrating");
   app.add_option("--backend", req.backend, "auto, compiled or interpreted (as simulate)");
   app.add_flag("-q,--quiet", quiet, "no summary");
   try {
@@ -167,7 +168,8 @@ int sweep_body(int argc, char** argv, const mpi::World& world) {
   const std::vector<std::string> comments{
       fmt::format("maggi-gen {} sweep {}{}: model {}", maggi::kVersion, linearize ? "--linearize " : "",
                   sc.path, pb.model->name),
-      "formulation " + formulation, linearize ? "linearization about each run's operating point" : "method " + describe(rs),
+      "formulation " + formulation,
+      linearize ? "linearization about each run's operating point" : "method " + describe(rs),
       "backend " + session->backend};
   SweepRunOptions options;
   if (!traj_dir.empty()) {
@@ -257,7 +259,8 @@ int sweep_body(int argc, char** argv, const mpi::World& world) {
     auto& out = csv_path.empty() ? std::cerr : std::cout;
     out << fmt::format("sweep {} (model {}, {} states)\n", sc.path, pb.model->name, pb.model->n_state)
         << fmt::format("  backend   {}: {}\n", session->backend, session->backend_reason)
-        << fmt::format("  method    {}\n", linearize ? "linearize (the scene's operating_point:)" : describe(rs))
+        << fmt::format("  method    {}\n",
+                       linearize ? "linearize (the scene's operating_point:)" : describe(rs))
         << fmt::format("  runs      {} ({} ok, {} failed) on {} rank{} x {} thread{}\n", runs, runs - failed,
                        failed, world.size, world.size > 1 ? "s" : "", threads, threads > 1 ? "s" : "")
         << (linearize ? fmt::format("  work      {:.3f} s, {:.1f} runs/s\n", wall, double(runs) / wall)
