@@ -6,7 +6,7 @@
 #     hand-written sleigh rhs (/work/shared/anchors/scipy/work_precision_sled.py; a subset timed),
 # and a 64-rank projection from the measured per-run cost, start-up and bytes gathered per run.
 # A benchmark, not a test: it checks only that the three tables agree (but wall_s).
-# and an eigenvalue study: 1,000 linearizations of the upright rolling disk (rolling_disk_linearize.yaml)
+# and an eigenvalue study: 10,000 linearizations of the upright rolling disk (rolling_disk_linearize.yaml)
 # through `maggi-gen sweep --linearize` at 1 and 2 threads (and 2 MPI ranks), beside one
 # `maggi-gen linearize --sweep spin_rate=0.1:10:1000` process (1,000 points of one radius: the same
 # linearizations plus its branch following and root finding for the critical values).
@@ -128,13 +128,21 @@ scene = "bench/sweep/rolling_disk_linearize.yaml"
 timed([gen, "sweep", scene, "--linearize", "--backend", "compiled", "--threads", "1", "-o", os.path.join(work, "e0.csv"), "-q"])  # compile
 for k in ["t1", "t2", "mpi"]:
     eig[k] = os.path.join(work, f"eig_{k}.csv")
-eig["w1"] = timed([gen, "sweep", scene, "--linearize", "--backend", "compiled", "--threads", "1", "-o", eig["t1"], "-q"])
-eig["w2"] = timed([gen, "sweep", scene, "--linearize", "--backend", "compiled", "--threads", "2", "-o", eig["t2"], "-q"])
+def timed_work(args):
+    """Whole-process wall time and the sweep's own `work` timer (the runs and the gather, no start-up)."""
+    t0 = time.perf_counter()
+    p = subprocess.run(args, env=env, capture_output=True, text=True)
+    wall = time.perf_counter() - t0
+    if p.returncode != 0:
+        sys.exit(f"{' '.join(args)} failed ({p.returncode}): {p.stderr}")
+    return wall, float(re.search(r"work +(?:\d+ rhs evaluations, )?([0-9.]+) s", p.stdout).group(1))
+eig["w1"], eig["k1"] = timed_work([gen, "sweep", scene, "--linearize", "--backend", "compiled", "--threads", "1", "-o", eig["t1"]])
+eig["w2"], eig["k2"] = timed_work([gen, "sweep", scene, "--linearize", "--backend", "compiled", "--threads", "2", "-o", eig["t2"]])
 assert strip_wall(eig["t2"]) == strip_wall(eig["t1"]), "1- and 2-thread eigenvalue tables differ"
-eig["wm"] = math.nan
+eig["wm"] = eig["km"] = math.nan
 if mpirun:
-    eig["wm"] = timed([mpirun, "-n", "2", "--oversubscribe", "--allow-run-as-root", "-x", "MAGGI_CACHE_DIR", gen, "sweep",
-                       scene, "--linearize", "--backend", "compiled", "--threads", "1", "-o", eig["mpi"], "-q"])
+    eig["wm"], eig["km"] = timed_work([mpirun, "-n", "2", "--oversubscribe", "--allow-run-as-root", "-x", "MAGGI_CACHE_DIR", gen,
+                                       "sweep", scene, "--linearize", "--backend", "compiled", "--threads", "1", "-o", eig["mpi"]])
     assert strip_wall(eig["mpi"]) == strip_wall(eig["t1"]), "MPI and 1-thread eigenvalue tables differ"
 edata = rows(eig["t1"])[1:]
 eig["n"] = len(edata)
@@ -149,15 +157,18 @@ eig["lin_crit"] = re.search(r"critical  spin_rate = ([0-9.]+)", p.stdout).group(
 
 print(f"load after: {os.popen('uptime').read().strip()}")
 print()
-print(f"eigenvalue study: {eig['n']} runs of sweep --linearize (rolling disk, 10 radii x 100 spin rates; "
+print(f"eigenvalue study: {eig['n']} runs of sweep --linearize (rolling disk, 100 radii x 100 spin rates; "
       f"{eig['stab']['unstable']} unstable, {eig['stab']['marginal']} marginal, {eig['stab']['stable']} stable)")
+print("runs/s: the sweep's own timer (the runs and the gather), in brackets the whole process (start-up included)")
 print(f"| sweep --linearize 1 thread | 2 threads | 2 MPI ranks | per run (rows' wall_s, 1 thread) | "
       f"linearize --sweep (1,000 points, one process) |")
 print("|---|---|---|---|---|")
-print(f"| {eig['n'] / eig['w1']:.0f} runs/s ({eig['w1']:.2f} s) | {eig['n'] / eig['w2']:.0f} runs/s ({eig['w2']:.2f} s) | "
-      f"{eig['n'] / eig['wm']:.0f} runs/s ({eig['wm']:.2f} s) | {eig['per_run'] * 1e6:.0f} us | "
-      f"{1000 / eig['lin_wall']:.0f} points/s whole process ({eig['lin_wall']:.2f} s; its sweep timer {eig['lin_s']:.3f} s "
-      f"= {eig['lin_s'] * 1e3:.0f} us a point with branch following and the critical value {eig['lin_crit']}) |")
+print(f"| {eig['n'] / eig['k1']:.0f} runs/s ({eig['n'] / eig['w1']:.0f}, {eig['w1']:.2f} s) | "
+      f"{eig['n'] / eig['k2']:.0f} runs/s ({eig['n'] / eig['w2']:.0f}, {eig['w2']:.2f} s) | "
+      f"{eig['n'] / eig['km']:.0f} runs/s ({eig['n'] / eig['wm']:.0f}, {eig['wm']:.2f} s) | {eig['per_run'] * 1e6:.0f} us | "
+      f"{1000 / eig['lin_s']:.0f} points/s ({1000 / eig['lin_wall']:.0f}, {eig['lin_wall']:.2f} s; its sweep timer "
+      f"{eig['lin_s']:.3f} s: {eig['lin_s'] * 1e3:.0f} us a point, branch following and the critical value "
+      f"{eig['lin_crit']} included) |")
 if eigen_only:
     shutil.rmtree(work)
     sys.exit(0)

@@ -543,6 +543,17 @@ void run_pool(long first, long last, std::size_t threads, const std::function<vo
   for (auto& t : pool) t.join();
 }
 
+// The run's values into pb (its p, u, x0), or false with the reason its initial state did not bind
+// (rebound plans) in res.error.
+bool bind_run(const SweepPlan& plan, long r, Problem& pb, SweepRun& res) {
+  if (!plan.bind_errors.empty() && !plan.bind_errors[std::size_t(r)].empty()) {
+    res.error = plan.bind_errors[std::size_t(r)];
+    return false;
+  }
+  plan.apply(r, pb);
+  return true;
+}
+
 }  // namespace
 
 std::vector<SweepRun> run_sweep(const SweepPlan& plan, long first, long last,
@@ -555,11 +566,7 @@ std::vector<SweepRun> run_sweep(const SweepPlan& plan, long first, long last,
     return [&, pb, tr = Trajectory<double>()](long r) mutable {
       SweepRun& res = results[std::size_t(r - first)];
       const auto start = std::chrono::steady_clock::now();
-      if (!plan.bind_errors.empty() && !plan.bind_errors[std::size_t(r)].empty()) {
-        res.error = plan.bind_errors[std::size_t(r)];
-        return;
-      }
-      plan.apply(r, pb);
+      if (!bind_run(plan, r, pb, res)) return;
       try {
         const RunStats st = integrate(pb, plan.settings, tr);
         res.rhs_evals = st.rhs_evals, res.steps = st.steps;
@@ -591,19 +598,17 @@ std::vector<SweepRun> run_sweep(const SweepPlan& plan, long first, long last,
 }
 
 std::vector<SweepRun> run_linearize_sweep(const SweepPlan& plan, long first, long last,
+                                          const std::vector<std::shared_ptr<const CompiledModel>>& models,
                                           std::vector<Linearizer>& linearizers,
                                           const SweepRunOptions& options) {
   std::vector<SweepRun> results(std::size_t(std::max(0L, last - first)));
   run_pool(first, last, linearizers.size(), options.progress, [&](std::size_t k) {
-    Problem pb = plan.base;  // this thread's p, u, x0 (the linearizer holds its own model)
+    Problem pb = plan.base;  // this thread's p, u, x0, and its model (apply evaluates the rhs)
+    pb.model = models[k];
     return [&, pb, lin = &linearizers[k]](long r) mutable {
       SweepRun& res = results[std::size_t(r - first)];
       const auto start = std::chrono::steady_clock::now();
-      if (!plan.bind_errors.empty() && !plan.bind_errors[std::size_t(r)].empty()) {
-        res.error = plan.bind_errors[std::size_t(r)];
-        return;
-      }
-      plan.apply(r, pb);
+      if (!bind_run(plan, r, pb, res)) return;
       Diagnostics diags;
       try {
         if (auto sys = lin->linearize_at(OperatingPoint{pb.t0(), pb.x0, pb.p, pb.u}, diags)) {

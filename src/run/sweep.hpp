@@ -109,10 +109,12 @@ std::vector<SweepRun> run_sweep(const SweepPlan& plan, long first, long last,
                                 const SweepRunOptions& options);
 
 // sweep --linearize: the plan's runs [first, last), each linearized as `maggi-gen linearize` does
-// (Linearizer::linearize_at the run's state, parameters and inputs), one linearizer per thread
-// (made before, each on its own model of one code, like run_sweep's); a point that is not steady
-// (or whose Newton fails, ...) is recorded with the linearizer's message and the others go on.
+// (Linearizer::linearize_at the run's state, parameters and inputs), one linearizer per thread,
+// linearizers[k] made before on models[k] (one model per thread of one code, like run_sweep's); a
+// point that is not steady (or whose Newton fails, ...) is recorded with the linearizer's message
+// and the others go on.
 std::vector<SweepRun> run_linearize_sweep(const SweepPlan& plan, long first, long last,
+                                          const std::vector<std::shared_ptr<const CompiledModel>>& models,
                                           std::vector<Linearizer>& linearizers,
                                           const SweepRunOptions& options);
 

@@ -195,7 +195,7 @@ int sweep_body(int argc, char** argv, const mpi::World& world) {
       std::fflush(stderr);
     };
   }
-  const auto results = linearize ? run_linearize_sweep(*plan, first, last, linearizers, options)
+  const auto results = linearize ? run_linearize_sweep(*plan, first, last, models, linearizers, options)
                                  : run_sweep(*plan, first, last, models, options);
   if (show) std::fprintf(stderr, "\n");
   if (linearize) {  // the table's eigenvalue columns: the most any run of any rank has

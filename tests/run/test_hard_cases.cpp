@@ -176,10 +176,11 @@ TEST_CASE("sled_long: rkf78's free steps stop at the output spacing and meet 100
   // heading and position of this motion nearly are (v, w almost constant): with unlimited free
   // steps rkf78 took steps of hundreds of time units and missed the closed form by 2e2 .. 6e3 at
   // every tolerance (work-precision, before RunSettings::max_step). With the default limit (the
-  // output spacing, 1 here) the limit, not the tolerance, sets the step: the error is 9.7e-6 at
-  // every rtol from 1e-3 to 1e-10 (measured; src/run/README.md), so the bound, 100 x the tolerance
-  // (rtol = atol = tol), is checked at 1e-5 and 1e-6 (at 1e-8 it does not hold: the estimate is
-  // blind there whatever the limit).
+  // output spacing, 1 here) the limit, not the tolerance, sets the step: work-precision's rows
+  // (atol = 1e-3 rtol) have 9.7e-6 at every rtol from 1e-3 to 1e-10 (src/run/README.md), and here
+  // (rtol = atol = tol) 2.7e-6 at 1e-5 and 2.6e-5 at 1e-6 (measured). So the bound, 100 x the
+  // tolerance, is checked at 1e-5 and 1e-6; at 1e-8 it does not hold: the limit, not the blind
+  // estimate, sets the error.
   Scene sc;
   const Problem pb = bound_scene("models/scenes/sled_long.yaml", emitted_model("models/sled.yaml"), &sc);
   std::string why;
