@@ -258,7 +258,9 @@ TEST_CASE("free steps: cost and error do not depend on the output interval", "[i
   // every 2.0 and every 0.05 the same steps and rhs evaluations (exactly), and at the times both
   // grids hold the same states to 1e-14 (the grids' times differ by rounding, k * 0.05 vs j * 2,
   // times |x'| < 10). Stepping onto each output (free_steps off) makes rkf78's cost grow with the
-  // grid and its states differ at the level of its error (> 1e-12 here).
+  // grid and its states differ at the level of its error (> 1e-12 here). rkf78's free steps are
+  // limited to the output spacing unless the scene sets max_step: (RunSettings::max_step:
+  // Fehlberg's estimate is blind on near-quadratures), so here it has an explicit limit of t_end.
   const FreeSledCase coarse_grid = free_sled_case(2.0), fine_grid = free_sled_case(0.05);
   const int n = coarse_grid.pb.model->n_state;
   const auto difference = [&](const RunSettings& rs, RunStats& coarse, RunStats& fine) {
@@ -272,6 +274,7 @@ TEST_CASE("free steps: cost and error do not depend on the output interval", "[i
   };
   for (RunSettings rs : {adaptive(Method::rkf78, 1e-10, 1e-13), fixed(Method::rk4, 0.03), fixed(Method::dopri5, 0.03)}) {
     rs.free_steps = true;
+    if (rs.method == Method::rkf78) rs.max_step = 20;
     RunStats coarse, fine;
     const double d = difference(rs, coarse, fine);
     INFO(name_of(rs.method) << ": rhs " << coarse.rhs_evals << " vs " << fine.rhs_evals << ", states differ by " << d);
@@ -284,6 +287,13 @@ TEST_CASE("free steps: cost and error do not depend on the output interval", "[i
   INFO("stepping onto the outputs: rhs " << coarse.rhs_evals << " vs " << fine.rhs_evals << ", states differ by " << d);
   CHECK(fine.rhs_evals > 5 * coarse.rhs_evals);
   CHECK(d > 1e-12);
+  // the default limit (the output spacing) makes rkf78's free steps see the grid: every 0.05 needs
+  // at least 400 steps over t = 0 .. 20, every 2.0 does not
+  RunSettings limited = adaptive(Method::rkf78, 1e-10, 1e-13);
+  limited.free_steps = true;
+  difference(limited, coarse, fine);
+  CHECK(fine.steps >= 400);
+  CHECK(coarse.steps < 400);
 }
 
 TEST_CASE("work-precision: the reaction error follows the tolerance", "[integrators]") {
