@@ -24,6 +24,7 @@ add_library(maggi_core STATIC
   derive/maggi_equations.cpp
   derive/null_space.cpp
   derive/simplify.cpp
+  derive/unit_norm.cpp
   derive/readable.cpp
   optimize/cse.cpp
   optimize/optimize.cpp

@@ -111,6 +111,8 @@ if(TARGET maggi_run)
 endif()
 add_test(NAME simplify_never_worse
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/simplify_never_worse.sh $<TARGET_FILE:maggi-gen> ${PROJECT_SOURCE_DIR})
+add_test(NAME frames_not_costlier
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/frames_not_costlier.sh $<TARGET_FILE:maggi-gen> ${PROJECT_SOURCE_DIR})
 add_test(NAME latex_sled_golden
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/latex_golden.sh $<TARGET_FILE:maggi-gen> ${PROJECT_SOURCE_DIR})
 # The installed package: find_package + maggi_add_model in examples/downstream, against a temporary prefix.

@@ -98,6 +98,10 @@ struct DeriveOptions {
   // Trigonometric identities and common factors on the named steps where they lower the operation
   // count (simplify_steps); off only to measure what it saves.
   bool simplify = true;
+  // Maggi's equations and the reactions of a model with quaternion bodies reduced modulo each unit
+  // norm e.e = 1 where that lowers the operation count (remark 3; detail/unit_norm.hpp); off only to
+  // measure what it saves and to compare the two forms.
+  bool reduce_unit_norm = true;
 };
 
 std::optional<MaggiSystem> derive(const ModelSpec& spec, Diagnostics& diags, const DeriveOptions& options = {});

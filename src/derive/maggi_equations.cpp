@@ -9,6 +9,7 @@
 #include "derive/detail/quasi_velocity_matrix.hpp"
 #include "derive/detail/simplify.hpp"
 #include "derive/detail/steps.hpp"
+#include "derive/detail/unit_norm.hpp"
 
 namespace maggi {
 
@@ -366,6 +367,16 @@ std::optional<MaggiSystem> derive(const ModelSpec& spec, Diagnostics& d, const D
   }
   sb.substitute_stale_aliases();
   S.qd_alias = sb.alias();
+  if (options.reduce_unit_norm) {
+    std::vector<detail::UnitQuaternion> quats;
+    for (const auto& b : spec.bodies)
+      if (b.quaternion && b.quaternion->norm_row >= 0) {
+        detail::UnitQuaternion e;
+        for (int j = 0; j < 4; ++j) e[j] = S.q[b.quaternion->coordinate[j]];
+        quats.push_back(e);
+      }
+    detail::reduce_unit_norm(S, quats);
+  }
   if (options.simplify) detail::simplify_steps(S);
   simplest_singular_sets();
 

@@ -230,6 +230,7 @@ int run_pipeline(const Options& opt, std::ostream& out, Diagnostics& diags) {
   try {
     DeriveOptions derive_options;
     derive_options.simplify = !opt.no_simplify;
+    derive_options.reduce_unit_norm = !opt.no_norm_reduction;
     sys = derive_as(*spec, formulation, diags, derive_options);
   } catch (const std::exception& e) {
     diags.error({opt.model, 1, 1}, std::string("derivation failed: ") + e.what(),

@@ -23,6 +23,7 @@ struct Options {
   std::string stats;             // --stats FILE.json
   bool quiet = false;            // no summary
   bool no_simplify = false;      // --no-simplify: derive without simplify_steps (to measure what it saves)
+  bool no_norm_reduction = false;  // --no-norm-reduction: derive without reduce_unit_norm (the same)
   int split_at = 1500;           // kernels with more temporaries are emitted as part functions
   // --formulation: "" the model's (`formulation:`, default maggi), "maggi", "null_space", or "auto":
   // null_space where the model's own formulation has a singular set in the configuration, else it

@@ -23,7 +23,7 @@ bool add_closure_rows(Context& ctx) {
     const Vec3 gap = sub(*P, *Q);
     int rows = 0;
     for (int i = 0; i < 3; ++i) {
-      if (normal(gap[i].expand()).is_zero()) continue;
+      if (gap[i].expand().is_zero()) continue;
       std::ostringstream text;
       text << gap[i];
       if (!ctx.depends_on_q(gap[i])) {

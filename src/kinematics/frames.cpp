@@ -233,10 +233,4 @@ bool resolve_frames(Context& ctx) {
   return ok;
 }
 
-std::string names_of(const std::map<std::string, FrameMotion>& m) {
-  std::string out;
-  for (const auto& [n, _] : m) out += (out.empty() ? "" : ", ") + n;
-  return out;
-}
-
 }  // namespace maggi::kinematics::detail

@@ -106,10 +106,4 @@ bool resolve_points(Context& ctx) {
   return ok;
 }
 
-std::string names_of(const std::map<std::string, Vec3>& m) {
-  std::string out;
-  for (const auto& [n, _] : m) out += (out.empty() ? "" : ", ") + n;
-  return out;
-}
-
 }  // namespace maggi::kinematics::detail

@@ -73,6 +73,16 @@ bool name_of(const YAML::Node& n, const char* what, const YamlReader& r, std::st
   return true;
 }
 
+// An optional key naming a frame or point: absent, true with `out` and `at` untouched; present, its
+// name and location; false after reporting.
+bool optional_name(std::map<std::string, YAML::Node>& k, const char* key, const char* what, const YamlReader& r,
+                   std::string& out, SourceLoc& at) {
+  if (!k.count(key)) return true;
+  if (!name_of(k[key], what, r, out)) return false;
+  at = r.loc(k[key]);
+  return true;
+}
+
 bool mapping_of_names(const YAML::Node& map, const char* key, const char* hint, const YamlReader& r) {
   if (map.IsMap()) return true;
   r.d.error(r.loc(map), fmt::format("{} must be a mapping of name: definition", key), hint);
@@ -168,16 +178,10 @@ void read_frames(const YAML::Node& map, const YamlReader& r, ModelSpec& s) {
     std::map<std::string, YAML::Node> k;
     std::map<std::string, SourceLoc> locs;
     if (!keys_of(it->second, {"parent", "origin", "rotation"}, "a frame", kFrameHint, r, k, locs)) continue;
-    if (k.count("parent")) {
-      if (!name_of(k["parent"], "parent frame", r, f.parent)) continue;
-      f.parent_loc = r.loc(k["parent"]);
-    } else {
-      f.parent_loc = f.loc;
-    }
-    if (k.count("origin")) {
-      if (!name_of(k["origin"], "origin point", r, f.origin)) continue;
-      f.origin_loc = r.loc(k["origin"]);
-    }
+    f.parent_loc = f.loc;
+    if (!optional_name(k, "parent", "parent frame", r, f.parent, f.parent_loc) ||
+        !optional_name(k, "origin", "origin point", r, f.origin, f.origin_loc))
+      continue;
     if (k.count("rotation")) {
       const YAML::Node& rots = k["rotation"];
       if (rots.IsMap()) {
@@ -215,14 +219,9 @@ void read_points(const YAML::Node& map, const YamlReader& r, ModelSpec& s) {
       r.d.error(p.loc, fmt::format("point '{}' needs `at: [a, b, c]`", p.name), kPointHint);
       continue;
     }
-    if (k.count("frame")) {
-      if (!name_of(k["frame"], "frame", r, p.frame)) continue;
-      p.frame_loc = r.loc(k["frame"]);
-    }
-    if (k.count("from")) {
-      if (!name_of(k["from"], "point", r, p.from)) continue;
-      p.from_loc = r.loc(k["from"]);
-    }
+    if (!optional_name(k, "frame", "frame", r, p.frame, p.frame_loc) ||
+        !optional_name(k, "from", "point", r, p.from, p.from_loc))
+      continue;
     p.at = r.vector(k["at"], "point offset");
     s.points.push_back(std::move(p));
   }
@@ -255,12 +254,8 @@ void read_joints(const YAML::Node& map, const YamlReader& r, ModelSpec& s) {
       r.d.error(r.loc(k["type"]), fmt::format("unknown joint type '{}'", type), kJointHint);
       continue;
     }
-    if (k.count("parent")) {
-      if (!name_of(k["parent"], "parent frame", r, j.parent)) continue;
-      j.parent_loc = r.loc(k["parent"]);
-    } else {
-      j.parent_loc = j.loc;
-    }
+    j.parent_loc = j.loc;
+    if (!optional_name(k, "parent", "parent frame", r, j.parent, j.parent_loc)) continue;
     if (!name_of(k["child"], "child frame", r, j.child)) continue;
     j.child_loc = r.loc(k["child"]);
     if (!new_name(j.child, j.child_loc, "frame", "N", frames, r)) continue;
@@ -270,10 +265,7 @@ void read_joints(const YAML::Node& map, const YamlReader& r, ModelSpec& s) {
       r.d.error(j.axis_loc, "a joint axis is x, y or z of the parent frame", kJointHint);
       continue;
     }
-    if (k.count("at")) {
-      if (!name_of(k["at"], "point", r, j.at)) continue;
-      j.at_loc = r.loc(k["at"]);
-    }
+    if (!optional_name(k, "at", "point", r, j.at, j.at_loc)) continue;
     j.coordinate = r.expression(k["coordinate"], "joint coordinate");
     s.joints.push_back(std::move(j));
   }

@@ -41,6 +41,16 @@ struct Syms {
 const char* kSpeeds =
     "quasi_velocities: {w1: \"x'\", w2: \"y'\", w3: \"psi'\", w4: \"theta'\", w5: \"phi'\", w6: \"s'\"}\n";
 
+// The model's one rolling constraint touches the ground at (x, y, 0), below the centre (x, y, .).
+void check_one_contact_below_centre(const maggi::ModelSpec& m) {
+  Syms v(m);
+  REQUIRE(m.rolling.size() == 1);
+  const auto& c = m.rolling[0].contact.value;
+  MAGGI_CHECK_SYMBOLIC_EQUAL(c[0], v.x);
+  MAGGI_CHECK_SYMBOLIC_EQUAL(c[1], v.y);
+  MAGGI_CHECK_SYMBOLIC_EQUAL(c[2], 0);
+}
+
 }  // namespace
 
 TEST_CASE("a prismatic joint on a revolute one places its child's origin along the turned axis",
@@ -123,12 +133,7 @@ TEST_CASE("a leaning disk's and a torus' contact point is the lowest point in cl
   SECTION("thin disk, full no-slip: contact (x, y, 0), rows along x and y, no height row") {
     auto m = parsed(frames + "wheels:\n  w: {body: d, centre: G, axle: {frame: D, axis: y}, radius: r}\n" +
                     kSpeeds);
-    Syms v(m);
-    REQUIRE(m.rolling.size() == 1);
-    const auto& c = m.rolling[0].contact.value;
-    MAGGI_CHECK_SYMBOLIC_EQUAL(c[0], v.x);
-    MAGGI_CHECK_SYMBOLIC_EQUAL(c[1], v.y);
-    MAGGI_CHECK_SYMBOLIC_EQUAL(c[2], 0);
+    check_one_contact_below_centre(m);
     CHECK(m.rolling[0].names == std::vector<std::string>{"w_x", "w_y"});
     CHECK(m.holonomic_constraints.empty());
   }
@@ -154,12 +159,7 @@ TEST_CASE("a leaning disk's and a torus' contact point is the lowest point in cl
         "bodies:\n  - {name: d, type: rigid, mass: m, inertia: [1, 2, 1], point: G, frame: D}\n"
         "wheels:\n  w: {body: d, centre: G, axle: {frame: D, axis: y}, radius: r, tube: rho}\n";
     auto m = parsed(torus + kSpeeds);
-    Syms v(m);
-    REQUIRE(m.rolling.size() == 1);
-    const auto& c = m.rolling[0].contact.value;
-    MAGGI_CHECK_SYMBOLIC_EQUAL(c[0], v.x);
-    MAGGI_CHECK_SYMBOLIC_EQUAL(c[1], v.y);
-    MAGGI_CHECK_SYMBOLIC_EQUAL(c[2], 0);
+    check_one_contact_below_centre(m);
     CHECK(m.holonomic_constraints.empty());
   }
   SECTION("a torus whose centre is placed for a thin disk never touches the ground: an error at the centre") {

@@ -122,3 +122,110 @@ TEST_CASE("quaternion completion: the norm row, three speeds, and a block of a i
       for (int c = 0; c < 4; ++c) CHECK((prod(r, c) - (r == c ? n2 : ex(0))).expand().is_zero());
   }
 }
+
+namespace {
+
+// x' = [q', wdot] and the reactions of a derived system at (q, w), parameters at their defaults:
+// the steps evaluated in order (what the kernels compute), then Mbar wdot = f solved.
+struct Evaluated {
+  std::vector<double> xdot, lambda;
+};
+Evaluated evaluate(const maggi::ModelSpec& spec, const maggi::MaggiSystem& S, const std::vector<double>& q,
+                   const std::vector<double>& w) {
+  exmap at;
+  for (const auto& p : spec.parameters) at[p.sym] = p.default_value;
+  for (int i = 0; i < S.n; ++i) at[S.q[i]] = q[i];
+  for (int b = 0; b < S.k; ++b) at[S.w[b]] = w[b];
+  at[S.t] = 0.0;
+  auto num = [&](const ex& e) { return value(e.subs(S.qd_alias).subs(at), at); };
+  for (const auto& st : S.steps) at[st.lhs] = num(st.rhs);
+  Evaluated out;
+  for (int i = 0; i < S.n; ++i) out.xdot.push_back(num(S.qd[i]));
+  Eigen::MatrixXd M(S.k, S.k);
+  Eigen::VectorXd f(S.k);
+  for (int a = 0; a < S.k; ++a) {
+    f(a) = num(S.f[a]);
+    for (int b = 0; b < S.k; ++b) M(a, b) = num(S.Mbar(a, b));
+  }
+  const Eigen::VectorXd wd = M.partialPivLu().solve(f);
+  for (int a = 0; a < S.k; ++a) out.xdot.push_back(wd(a));
+  for (int j = 0; j < S.m; ++j) {
+    double l = num(S.lambda0[j]);
+    for (int b = 0; b < S.k; ++b) l += num(S.lambda_w(j, b)) * wd(b);
+    out.lambda.push_back(l);
+  }
+  return out;
+}
+
+double largest(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s = std::max(s, std::abs(x));
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("quaternion equations reduced modulo e.e = 1: equal on |e| = 1, the mass matrix J", "[quaternion]") {
+  for (const char* file : {"rigid_body_quaternion.yaml", "rolling_ball_quaternion.yaml"}) {
+    INFO(file);
+    const auto spec = load(file);
+    maggi::Diagnostics d;
+    maggi::DeriveOptions off;
+    off.reduce_unit_norm = false;
+    auto reduced = maggi::derive(spec, d), unreduced = maggi::derive(spec, d, off);
+    INFO(maggi::format(d));
+    REQUIRE(reduced);
+    REQUIRE(unreduced);
+    const auto& qo = *spec.bodies[0].quaternion;
+    // The reduced mass matrix is the body's J (plus m r^2 terms for the ball), free of e: the
+    // |e|^4 of G G^T G G^T is gone; unreduced it depends on e.
+    bool reduced_has_e = false, unreduced_has_e = false;
+    for (int a = 0; a < reduced->k; ++a)
+      for (int b = 0; b < reduced->k; ++b)
+        for (int j = 0; j < 4; ++j) {
+          const ex c = reduced->q[qo.coordinate[j]];
+          reduced_has_e = reduced_has_e || reduced->Mbar(a, b).has(c);
+          unreduced_has_e = unreduced_has_e || unreduced->Mbar(a, b).has(c);
+        }
+    CHECK_FALSE(reduced_has_e);
+    CHECK(unreduced_has_e);
+    std::mt19937 gen(1616);
+    std::normal_distribution<double> g(0, 1);
+    double worst = 0, off_manifold = 0;
+    for (int trial = 0; trial < 50; ++trial) {
+      std::vector<double> q(reduced->n), w(reduced->k);
+      for (double& v : q) v = g(gen);
+      for (double& v : w) v = 2 * g(gen);
+      double n2 = 0;
+      for (int j = 0; j < 4; ++j) n2 += q[qo.coordinate[j]] * q[qo.coordinate[j]];
+      std::vector<double> unit = q;
+      for (int j = 0; j < 4; ++j) unit[qo.coordinate[j]] /= std::sqrt(n2);
+      const Evaluated r = evaluate(spec, *reduced, unit, w), u = evaluate(spec, *unreduced, unit, w);
+      // The two forms are the same function on |e| = 1 evaluated through different arithmetic
+      // (a few dozen operations of O(1) terms): they agree to rounding, 1e-13 x (1 + |rhs|)
+      // leaves a factor of ~50 over double's 2.2e-16 per operation.
+      const double size = largest(u.xdot);
+      for (size_t i = 0; i < u.xdot.size(); ++i) {
+        INFO("trial " << trial << " x'[" << i << "]: " << r.xdot[i] << " vs " << u.xdot[i]);
+        CHECK(std::abs(r.xdot[i] - u.xdot[i]) <= 1e-13 * (1 + size));
+        worst = std::max(worst, std::abs(r.xdot[i] - u.xdot[i]) / (1 + size));
+      }
+      // the reactions too, the norm row's excepted (its multiplier depends on the extension of the
+      // kinematics off |e| = 1 and has no physical meaning; README "Quaternion orientation")
+      const double lsize = largest(u.lambda);
+      for (size_t j = 0; j < u.lambda.size(); ++j) {
+        if (static_cast<int>(j) == reduced->holonomic_rows[qo.norm_row]) continue;
+        INFO("trial " << trial << " lambda[" << j << "]: " << r.lambda[j] << " vs " << u.lambda[j]);
+        CHECK(std::abs(r.lambda[j] - u.lambda[j]) <= 1e-13 * (1 + lsize));
+      }
+      // off |e| = 1 the forms differ (what the reduction changes lies off the manifold), while
+      // q' = A w is untouched: the kinematics are not reduced, e.e' = 0 holds at any |e|
+      const Evaluated r2 = evaluate(spec, *reduced, q, w), u2 = evaluate(spec, *unreduced, q, w);
+      for (int i = 0; i < reduced->n; ++i) CHECK(r2.xdot[i] == Approx(u2.xdot[i]).epsilon(1e-13));
+      for (size_t i = reduced->n; i < u2.xdot.size(); ++i)
+        off_manifold = std::max(off_manifold, std::abs(r2.xdot[i] - u2.xdot[i]));
+    }
+    WARN(file << ": largest difference on |e| = 1: " << worst << " x (1 + |rhs|)");
+    CHECK(off_manifold > 1e-6);
+  }
+}

@@ -101,7 +101,12 @@ bool resolve_points(Context& ctx);
 bool add_wheel_rows(Context& ctx);
 bool add_closure_rows(Context& ctx);
 
-std::string names_of(const std::map<std::string, FrameMotion>& m);
-std::string names_of(const std::map<std::string, Vec3>& m);
+// The names of resolved frames or points, comma-separated, for a hint.
+template <class Value>
+std::string names_of(const std::map<std::string, Value>& m) {
+  std::string out;
+  for (const auto& [n, _] : m) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
 
 }  // namespace maggi::kinematics::detail
