@@ -24,7 +24,7 @@ namespace {
 // Past this many nodes a step is neither expanded nor substituted into its users (the inlined
 // polynomials of the library's quaternion models are below 300; an expansion beyond would cost
 // derivation time for a tree CSE could not shorten).
-constexpr int kMaxNodes = 600;
+constexpr int kMaxNodes = 4000;
 
 int nodes(const ex& e, int limit) {
   int n = 1;
@@ -110,7 +110,12 @@ void reduce_unit_norm(MaggiSystem& S, const std::vector<UnitQuaternion>& quats) 
     return tree_ops(r) < tree_ops(x) ? r : x;
   };
   for (auto& st : S.steps) {
-    if (kinematic.count(st.lhs)) continue;
+    if (kinematic.count(st.lhs)) {
+      // substituted into the dynamics' steps as it is (e' in w), itself left as formed
+      const ex inl = substituted(st.rhs);
+      if (nodes(inl, kMaxNodes) <= kMaxNodes) inlined[st.lhs] = inl;
+      continue;
+    }
     st.rhs = rewrite(st.rhs, true, &st.lhs);
   }
   for (int a = 0; a < S.k; ++a) {

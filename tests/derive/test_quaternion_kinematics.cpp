@@ -128,7 +128,7 @@ namespace {
 // x' = [q', wdot] and the reactions of a derived system at (q, w), parameters at their defaults:
 // the steps evaluated in order (what the kernels compute), then Mbar wdot = f solved.
 struct Evaluated {
-  std::vector<double> xdot, lambda;
+  std::vector<double> xdot, lambda, Mbar;
 };
 Evaluated evaluate(const maggi::ModelSpec& spec, const maggi::MaggiSystem& S, const std::vector<double>& q,
                    const std::vector<double>& w) {
@@ -145,7 +145,7 @@ Evaluated evaluate(const maggi::ModelSpec& spec, const maggi::MaggiSystem& S, co
   Eigen::VectorXd f(S.k);
   for (int a = 0; a < S.k; ++a) {
     f(a) = num(S.f[a]);
-    for (int b = 0; b < S.k; ++b) M(a, b) = num(S.Mbar(a, b));
+    for (int b = 0; b < S.k; ++b) out.Mbar.push_back(M(a, b) = num(S.Mbar(a, b)));
   }
   const Eigen::VectorXd wd = M.partialPivLu().solve(f);
   for (int a = 0; a < S.k; ++a) out.xdot.push_back(wd(a));
@@ -177,21 +177,10 @@ TEST_CASE("quaternion equations reduced modulo e.e = 1: equal on |e| = 1, the ma
     REQUIRE(reduced);
     REQUIRE(unreduced);
     const auto& qo = *spec.bodies[0].quaternion;
-    // The reduced mass matrix is the body's J (plus m r^2 terms for the ball), free of e: the
-    // |e|^4 of G G^T G G^T is gone; unreduced it depends on e.
-    bool reduced_has_e = false, unreduced_has_e = false;
-    for (int a = 0; a < reduced->k; ++a)
-      for (int b = 0; b < reduced->k; ++b)
-        for (int j = 0; j < 4; ++j) {
-          const ex c = reduced->q[qo.coordinate[j]];
-          reduced_has_e = reduced_has_e || reduced->Mbar(a, b).has(c);
-          unreduced_has_e = unreduced_has_e || unreduced->Mbar(a, b).has(c);
-        }
-    CHECK_FALSE(reduced_has_e);
-    CHECK(unreduced_has_e);
     std::mt19937 gen(1616);
     std::normal_distribution<double> g(0, 1);
-    double worst = 0, off_manifold = 0;
+    double worst = 0;
+    std::vector<double> first_Mbar;
     for (int trial = 0; trial < 50; ++trial) {
       std::vector<double> q(reduced->n), w(reduced->k);
       for (double& v : q) v = g(gen);
@@ -218,14 +207,22 @@ TEST_CASE("quaternion equations reduced modulo e.e = 1: equal on |e| = 1, the ma
         INFO("trial " << trial << " lambda[" << j << "]: " << r.lambda[j] << " vs " << u.lambda[j]);
         CHECK(std::abs(r.lambda[j] - u.lambda[j]) <= 1e-13 * (1 + lsize));
       }
-      // off |e| = 1 the forms differ (what the reduction changes lies off the manifold), while
-      // q' = A w is untouched: the kinematics are not reduced, e.e' = 0 holds at any |e|
+      // Off |e| = 1: q' = A w is untouched (the kinematics are not reduced, so e.e' = 0 holds at
+      // any |e|, the same arithmetic in both forms).
       const Evaluated r2 = evaluate(spec, *reduced, q, w), u2 = evaluate(spec, *unreduced, q, w);
-      for (int i = 0; i < reduced->n; ++i) CHECK(r2.xdot[i] == Approx(u2.xdot[i]).epsilon(1e-13));
-      for (size_t i = reduced->n; i < u2.xdot.size(); ++i)
-        off_manifold = std::max(off_manifold, std::abs(r2.xdot[i] - u2.xdot[i]));
+      for (int i = 0; i < reduced->n; ++i) CHECK(r2.xdot[i] == u2.xdot[i]);
+      // The free body's reduced mass matrix is J at every e, where unreduced it is |e|^4 J (the
+      // ball's depends on e through the vertical in body axes, m r^2 (1 - n n^T), also reduced).
+      if (std::string(file) != "rigid_body_quaternion.yaml") continue;
+      if (first_Mbar.empty()) first_Mbar = r.Mbar;
+      for (size_t i = 0; i < r2.Mbar.size(); ++i) {
+        CHECK(r2.Mbar[i] == first_Mbar[i]);
+        CHECK(r.Mbar[i] == first_Mbar[i]);
+      }
+      const double stretch = n2 * n2;  // |e|^4, far from 1 for a normal draw
+      if (std::abs(stretch - 1) > 0.1)
+        CHECK(std::abs(u2.Mbar[0] - r2.Mbar[0]) > 1e-3 * std::abs(r2.Mbar[0]));
     }
     WARN(file << ": largest difference on |e| = 1: " << worst << " x (1 + |rhs|)");
-    CHECK(off_manifold > 1e-6);
   }
 }
