@@ -16,15 +16,6 @@ for path in "$src"/models/*.yaml "$src"/models/ntrailer/*.yaml; do
   "$gen" "$path" -q -o "$dir/off.hpp" --stats "$dir/off.json" --no-simplify || { echo "FAIL: maggi-gen $name --no-simplify"; exit 1; }
   for k in ops_after_cse ops_all_kernels; do
     on=$(field "$k" "$dir/on.json") off=$(field "$k" "$dir/off.json")
-    # Known exception (issue 16): in the quaternion ball's trig-free steps the pass pulls the radius r
-    # out of the contact rows' sums (fewer operations per tree), after which CSE shares fewer products
-    # e_i*r: rhs 458 -> 471, all kernels 1268 -> 1274 when this was written. Held within 3 % until the
-    # pass is fixed; the lead decides.
-    if [ "$name" = rolling_ball_quaternion ] && [ "$on" -gt "$off" ]; then
-      [ "$((100 * on))" -le "$((103 * off))" ] || { echo "FAIL: $name: $k $on with simplification, $off without (> 3 %)"; exit 1; }
-      echo "known: $name: $k $on with simplification, $off without (the pass is worse here, within 3 %)"
-      continue
-    fi
     [ "$on" -le "$off" ] || { echo "FAIL: $name: $k $on with simplification, $off without"; exit 1; }
   done
   # every kernel of the header (its OPS comment line), not only the totals
@@ -37,7 +28,6 @@ for path in "$src"/models/*.yaml "$src"/models/ntrailer/*.yaml; do
   # its rhs goes 332 -> 313; ntrailer_N64's reactions 101448 -> 101474). rhs and the total are never
   # worse (above); every other kernel, reactions included, stays within 1 % + 1 operation.
   slack=101
-  [ "$name" = rolling_ball_quaternion ] && slack=103  # the known exception above
   paste "$dir/on.ops" "$dir/off.ops" | while read -r a b; do
     [ "$((100 * a))" -le "$((slack * b + 100))" ] ||
       { echo "FAIL: $name: a kernel has $a operations with simplification, $b without"; exit 1; }
