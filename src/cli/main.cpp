@@ -41,8 +41,9 @@ int main(int argc, char** argv) {
   app.add_flag("-q,--quiet", opt.quiet, "no summary on stdout");
   app.add_flag("--no-simplify", opt.no_simplify,
                "skip the trigonometric and common-factor simplification of the derivation (to measure what it saves)");
-  app.add_flag("--no-norm-reduction", opt.no_norm_reduction,
-               "keep quaternion bodies' equations unreduced modulo the unit norm e.e = 1 (to measure what it saves)");
+  app.add_flag(
+      "--no-norm-reduction", opt.no_norm_reduction,
+      "keep quaternion bodies' equations unreduced modulo the unit norm e.e = 1 (to measure what it saves)");
   app.add_option("--scene", opt.scene,
                  "specialize to a scene: only its effects, its outputs, its fixed parameters folded in");
   app.add_option("--split-at", opt.split_at,

@@ -75,8 +75,8 @@ bool name_of(const YAML::Node& n, const char* what, const YamlReader& r, std::st
 
 // An optional key naming a frame or point: absent, true with `out` and `at` untouched; present, its
 // name and location; false after reporting.
-bool optional_name(std::map<std::string, YAML::Node>& k, const char* key, const char* what, const YamlReader& r,
-                   std::string& out, SourceLoc& at) {
+bool optional_name(std::map<std::string, YAML::Node>& k, const char* key, const char* what,
+                   const YamlReader& r, std::string& out, SourceLoc& at) {
   if (!k.count(key)) return true;
   if (!name_of(k[key], what, r, out)) return false;
   at = r.loc(k[key]);

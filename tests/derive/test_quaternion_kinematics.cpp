@@ -165,7 +165,8 @@ double largest(const std::vector<double>& v) {
 
 }  // namespace
 
-TEST_CASE("quaternion equations reduced modulo e.e = 1: equal on |e| = 1, the mass matrix J", "[quaternion]") {
+TEST_CASE("quaternion equations reduced modulo e.e = 1: equal on |e| = 1, the mass matrix J",
+          "[quaternion]") {
   for (const char* file : {"rigid_body_quaternion.yaml", "rolling_ball_quaternion.yaml"}) {
     INFO(file);
     const auto spec = load(file);
@@ -220,8 +221,7 @@ TEST_CASE("quaternion equations reduced modulo e.e = 1: equal on |e| = 1, the ma
         CHECK(r.Mbar[i] == first_Mbar[i]);
       }
       const double stretch = n2 * n2;  // |e|^4, far from 1 for a normal draw
-      if (std::abs(stretch - 1) > 0.1)
-        CHECK(std::abs(u2.Mbar[0] - r2.Mbar[0]) > 1e-3 * std::abs(r2.Mbar[0]));
+      if (std::abs(stretch - 1) > 0.1) CHECK(std::abs(u2.Mbar[0] - r2.Mbar[0]) > 1e-3 * std::abs(r2.Mbar[0]));
     }
     WARN(file << ": largest difference on |e| = 1: " << worst << " x (1 + |rhs|)");
   }
