@@ -111,6 +111,9 @@ if(TARGET maggi_run)
 endif()
 add_test(NAME simplify_never_worse
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/simplify_never_worse.sh $<TARGET_FILE:maggi-gen> ${PROJECT_SOURCE_DIR})
+# Issue 16: models written with frames cost no more rhs operations than in expanded scalars.
+add_test(NAME cli_frames_ops
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/frames_ops.sh $<TARGET_FILE:maggi-gen> ${PROJECT_SOURCE_DIR})
 add_test(NAME latex_sled_golden
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/latex_golden.sh $<TARGET_FILE:maggi-gen> ${PROJECT_SOURCE_DIR})
 # The installed package: find_package + maggi_add_model in examples/downstream, against a temporary prefix.

@@ -36,6 +36,18 @@ Mat3 elementary(int axis, const ex& a) {
 struct Relative {
   Mat3 R = identity();
   Vec3 w_p{0, 0, 0}, w_f{0, 0, 0};
+  // R = R_axis(angle) while every rotation so far is about one axis k (own and parent axis k are
+  // then the same vector): -1 none yet (R = 1), -2 rotations about different axes or not elementary
+  int axis = -1;
+  ex angle = 0;
+  void about(int k, const ex& a) {
+    if (axis == -1 || axis == k) {
+      axis = k;
+      angle += a;
+    } else {
+      axis = -2;
+    }
+  }
 
   // About the frame's own current axis u (a unit vector in its components), by R_u:
   //   R <- R R_u, w_p <- w_p + R u a', w_f <- R_u^T w_f + u a'   (from R' R^T and R^T R'; R_u u = u).
@@ -77,6 +89,7 @@ struct ApplyRotation {
       rel.own(Re, unit(r.axis), rate);
     else
       rel.parent(Re, unit(r.axis), rate);
+    rel.about(r.axis, r.angle.value);
     return true;
   }
 
@@ -103,6 +116,7 @@ struct ApplyRotation {
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j) R[i][j] = (i == j ? c : ex(0)) + s * K[i][j] + (1 - c) * k[i] * k[j];
     rel.parent(R, k, ctx.total_derivative(a));
+    rel.axis = -2;
     return true;
   }
 
@@ -142,6 +156,7 @@ struct ApplyRotation {
     rel.w_p = add(rel.w_p, mul(rel.R, wp));
     rel.w_f = add(mul(transpose(C), rel.w_f), wf);
     rel.R = mul(rel.R, C);
+    rel.axis = -2;
     return true;
   }
 };
@@ -210,9 +225,25 @@ struct Resolver {
       rel.R = jm.R_rel;
       rel.w_p = rel.w_f = jm.omega_rel;
       m.slide = mul(P.R, jm.slide);
+      if (j->kind == JointSpec::Kind::revolute) rel.about(j->axis, j->coordinate.value);
     }
     // R_F = R_P R_rel; omega_F = omega_P + R_P w_p; in own axes R_rel^T omega_P,b + w_f.
-    m.R = mul(P.R, rel.R);
+    // Turns about one axis of N add up: R_k(a) R_k(b) = R_k(a + b), whose entries cos(a + b),
+    // sin(a + b) cost two operations where the product's c_a c_b - s_a s_b costs three, and which
+    // the derivation's trigonometric simplification sees through (a chain of steered frames, e.g.
+    // the snakeboard's trucks on its board, models/snakeboard.yaml).
+    if (rel.axis == -1) {
+      m.R = P.R;
+      m.axis = P.axis;
+      m.angle = P.angle;
+    } else if (rel.axis >= 0 && (P.axis == -1 || P.axis == rel.axis)) {
+      m.axis = rel.axis;
+      m.angle = P.axis == -1 ? rel.angle : P.angle + rel.angle;
+      m.R = elementary(m.axis, m.angle);
+    } else {
+      m.R = mul(P.R, rel.R);
+      m.axis = -2;
+    }
     m.omega = add(P.omega, mul(P.R, rel.w_p));
     m.omega_b = add(mul(transpose(rel.R), P.omega_b), rel.w_f);
     return &(ctx.frames[name] = m);

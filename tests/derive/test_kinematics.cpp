@@ -98,6 +98,52 @@ TEST_CASE("an axis-angle rotation and a dcm give the elementary rotation's axes 
   }
 }
 
+TEST_CASE("turns about one axis of N add up into one rotation, others stay products", "[kinematics]") {
+  // A board turned by psi, a truck steered on it by -phi (a joint), a frame turned further about
+  // the same vertical (about the parent's and its own z), and one tilted about its own x
+  auto m = parsed(
+      "frames:\n"
+      "  B: {rotation: [{own_z: psi}]}\n"
+      "  U: {parent: T, rotation: [{parent_z: theta}, {own_z: phi}]}\n"
+      "  W: {parent: T, rotation: [{own_x: theta}]}\n"
+      "joints:\n  steer: {type: revolute, parent: B, child: T, axis: z, coordinate: \"-phi\"}\n"
+      "bodies:\n"
+      "  - {name: bt, type: rigid, mass: m, inertia: [1, 2, 3], position: [0, 0, 0], frame: T}\n"
+      "  - {name: bu, type: rigid, mass: m, inertia: [1, 2, 3], position: [0, 0, 0], frame: U}\n"
+      "  - {name: bw, type: rigid, mass: m, inertia: [1, 2, 3], position: [0, 0, 0], frame: W}\n" +
+      std::string(kSpeeds));
+  Syms v(m);
+  const auto &T = *m.bodies[0].motion, &U = *m.bodies[1].motion, &W = *m.bodies[2].motion;
+  // structurally R_z(psi - phi) and R_z(psi + theta): cos and sin of the sum, not the product's
+  // cos(psi) cos(phi) + sin(psi) sin(phi) (the same value at three operations more)
+  CHECK(T.R[0][0].is_equal(cos(v.psi - v.phi)));
+  CHECK(T.R[1][0].is_equal(sin(v.psi - v.phi)));
+  CHECK(T.R[0][1].is_equal(-sin(v.psi - v.phi)));
+  CHECK(T.R[2][2].is_equal(1));
+  CHECK(U.R[0][0].is_equal(cos(v.psi + v.th)));
+  CHECK(U.R[1][0].is_equal(sin(v.psi + v.th)));
+  for (int i = 0; i < 2; ++i) {
+    MAGGI_CHECK_SYMBOLIC_EQUAL(T.omega[i], 0);
+    MAGGI_CHECK_SYMBOLIC_EQUAL(U.omega[i], 0);
+    MAGGI_CHECK_SYMBOLIC_EQUAL(U.omega_b[i], 0);
+  }
+  MAGGI_CHECK_SYMBOLIC_EQUAL(T.omega[2], v.psid - v.phid);
+  MAGGI_CHECK_SYMBOLIC_EQUAL(U.omega[2], v.psid + v.thd);
+  MAGGI_CHECK_SYMBOLIC_EQUAL(U.omega_b[2], v.psid + v.thd);
+  // W = R_z(psi - phi) R_x(theta), a product: its axes and angular velocity as for any other chain
+  const ex a = v.psi - v.phi, ad = v.psid - v.phid;
+  MAGGI_CHECK_SYMBOLIC_EQUAL(W.R[0][0], cos(a));
+  MAGGI_CHECK_SYMBOLIC_EQUAL(W.R[0][1], -sin(a) * cos(v.th));
+  MAGGI_CHECK_SYMBOLIC_EQUAL(W.R[1][2], -cos(a) * sin(v.th));
+  MAGGI_CHECK_SYMBOLIC_EQUAL(W.R[2][2], cos(v.th));
+  MAGGI_CHECK_SYMBOLIC_EQUAL(W.omega[0], v.thd * cos(a));
+  MAGGI_CHECK_SYMBOLIC_EQUAL(W.omega[1], v.thd * sin(a));
+  MAGGI_CHECK_SYMBOLIC_EQUAL(W.omega[2], ad);
+  MAGGI_CHECK_SYMBOLIC_EQUAL(W.omega_b[0], v.thd);
+  MAGGI_CHECK_SYMBOLIC_EQUAL(W.omega_b[1], ad * sin(v.th));
+  MAGGI_CHECK_SYMBOLIC_EQUAL(W.omega_b[2], ad * cos(v.th));
+}
+
 TEST_CASE("inertia given in a frame fixed in the body is turned into the body's axes", "[kinematics]") {
   auto m = parsed(
       "frames:\n  B: {rotation: [{own_z: psi}]}\n  T: {parent: B, rotation: [{own_x: \"pi/2\"}]}\n"

@@ -67,6 +67,10 @@ struct FrameMotion {
   SourceLoc origin_loc;
   Vec3 slide{0, 0, 0};  // a prismatic joint's child: origin = (origin_point or parent's) + slide
   SourceLoc loc;
+  // R = the elementary rotation about N's axis `axis` by `angle` (-1: R = 1; -2: any other), so
+  // that a turn of a child about the same axis is R_k(angle + b), not the product (frames.cpp)
+  int axis = -1;
+  GiNaC::ex angle = 0;
 };
 
 struct Context {
