@@ -1,9 +1,10 @@
 // Issue 16, item 5: the snakeboard (models/snakeboard.yaml, written with frames, points, joints and
 // wheels), compiled, against the Routh-Voss equations written here by hand; against the same
 // system in expanded scalars (models/snakeboard_scalar.yaml; their operation counts are compared by
-// tests/cli/frames_ops.sh); and along trajectories: with no inputs its energy, the rotor's
-// absolute rate and the steering rate are conserved and the knife-edge rows hold to rounding; the
-// serpentine scene (models/scenes/snakeboard_serpentine.yaml) moves it forward by its gait.
+// tests/cli/frames_ops.sh) and with T written by hand (tests/run/fixtures/snakeboard_lagrangian.yaml);
+// and along trajectories: with no inputs its energy, the rotor's absolute rate and the steering
+// rate are conserved and the knife-edge rows hold to rounding; the serpentine scene
+// (models/scenes/snakeboard_serpentine.yaml) moves it forward by its gait.
 #include <Eigen/Dense>
 #include <algorithm>
 #include <catch2/catch.hpp>
@@ -21,6 +22,7 @@ namespace {
 
 constexpr const char* kFrames = "models/snakeboard.yaml";
 constexpr const char* kScalar = "models/snakeboard_scalar.yaml";
+constexpr const char* kLagrangian = "tests/run/fixtures/snakeboard_lagrangian.yaml";
 
 using Vec5 = Eigen::Matrix<double, 5, 1>;
 using Mat5 = Eigen::Matrix<double, 5, 5>;
@@ -179,36 +181,44 @@ TEST_CASE("snakeboard: rhs and reactions against Routh-Voss written by hand", "[
        << worst_rhs << ", reactions " << worst_lambda << ", T " << worst_T);
 }
 
-TEST_CASE("snakeboard in expanded scalars: the same rhs at random states", "[snakeboard]") {
+TEST_CASE("snakeboard in expanded scalars and from a hand-written T: the same rhs at random states",
+          "[snakeboard]") {
   const auto F = emitted_model(kFrames);
-  const auto S = emitted_model(kScalar);
-  REQUIRE(F->state_names == S->state_names);
-  REQUIRE(F->parameter_names == S->parameter_names);
-  REQUIRE(F->input_names == S->input_names);
-  REQUIRE(F->reaction_names == S->reaction_names);
-  std::mt19937 gen(1616);
-  std::uniform_real_distribution<double> u(-1, 1), scale(0.5, 1.5);
-  double worst = 0;
-  for (int trial = 0; trial < 200; ++trial) {
-    const std::vector<double> x = random_state(gen);
-    std::vector<double> p(F->default_parameters);
-    for (double& v : p) v *= scale(gen);
-    const std::vector<double> in{2 * u(gen), 0.2 * u(gen)};
-    std::vector<double> a(8), b(8);
-    F->f64.rhs(0, x.data(), p.data(), in.data(), a.data());
-    S->f64.rhs(0, x.data(), p.data(), in.data(), b.data());
-    double size = 0;
-    for (double v : b) size = std::max(size, std::abs(v));
-    for (int i = 0; i < 8; ++i) {
-      INFO("trial " << trial << " " << F->state_names[i] << ": frames " << a[i] << ", scalars " << b[i]);
-      worst = std::max(worst, std::abs(a[i] - b[i]) / (1 + size));
-      // The same equations, differently ordered arithmetic (rotations as products, the axles'
-      // directions from the truck frames): a few roundings amplified by the bounded conditioning
-      // of the 3 x 3 solve (|phi| <= 1.3); the issue's bound for a model written two ways
-      CHECK(std::abs(a[i] - b[i]) <= 1e-13 * (1 + size));
+  // kScalar: bodies with positions in the space axes and `rolling:` rows; kLagrangian: T and the
+  // two velocity rows written out (the Routh-Voss above as a model file)
+  for (const char* other : {kScalar, kLagrangian}) {
+    INFO(other);
+    const auto S = emitted_model(other);
+    REQUIRE(F->state_names == S->state_names);
+    REQUIRE(F->parameter_names == S->parameter_names);
+    REQUIRE(F->input_names == S->input_names);
+    REQUIRE(F->reaction_names == S->reaction_names);
+    std::mt19937 gen(1616);
+    std::uniform_real_distribution<double> u(-1, 1), scale(0.5, 1.5);
+    double worst = 0;
+    for (int trial = 0; trial < 200; ++trial) {
+      const std::vector<double> x = random_state(gen);
+      std::vector<double> p(F->default_parameters);
+      for (double& v : p) v *= scale(gen);
+      const std::vector<double> in{2 * u(gen), 0.2 * u(gen)};
+      std::vector<double> a(8), b(8);
+      F->f64.rhs(0, x.data(), p.data(), in.data(), a.data());
+      S->f64.rhs(0, x.data(), p.data(), in.data(), b.data());
+      double size = 0;
+      for (double v : b) size = std::max(size, std::abs(v));
+      for (int i = 0; i < 8; ++i) {
+        INFO("trial " << trial << " " << F->state_names[i] << ": frames " << a[i] << ", other " << b[i]);
+        worst = std::max(worst, std::abs(a[i] - b[i]) / (1 + size));
+        // The same equations, differently ordered arithmetic (rotations as products or sums of
+        // angles, the axles' directions from the truck frames, T from the bodies or as written):
+        // a few roundings amplified by the bounded conditioning of the 3 x 3 solve (|phi| <= 1.3);
+        // the issue's bound for a model written two ways
+        CHECK(std::abs(a[i] - b[i]) <= 1e-13 * (1 + size));
+      }
     }
+    WARN("snakeboard: largest |difference| / (1 + |rhs|) frames vs " << other << " over 200 states "
+                                                                     << worst);
   }
-  WARN("snakeboard: largest |difference| / (1 + |rhs|) frames vs scalars over 200 states " << worst);
   // The operation counts (frames no more than scalars) are checked by the ctest entry
   // cli_frames_ops (tests/cli/frames_ops.sh): CSE's counts depend on GiNaC's term order, which
   // varies with the process's address layout and the symbols created before (+-2 operations
