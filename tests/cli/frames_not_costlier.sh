@@ -10,8 +10,8 @@ dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 field() { sed -E "s/.*\"$1\": ([0-9]+).*/\1/" "$2"; }
 pairs="vehicle:vehicle_frames rolling_disk:rolling_disk_frames fourbar_cartesian:fourbar_frames
-double_pendulum:double_pendulum_joints"
-for path in "$src"/models/*_frames.yaml "$src"/models/*_joints.yaml; do
+double_pendulum:double_pendulum_joints snakeboard_scalar:snakeboard"
+for path in "$src"/models/*_frames.yaml "$src"/models/*_joints.yaml "$src"/models/snakeboard.yaml; do
   name=$(basename "$path" .yaml)
   case " $(echo $pairs) " in *":$name "*) ;; *) echo "FAIL: $name has no scalar pair in $0"; exit 1 ;; esac
 done
