@@ -53,7 +53,7 @@ if(MAGGI_FUZZ)
     src/run/scene.cpp src/run/free_sled.cpp src/run/compiled_model.cpp
     src/diag/diagnostics.cpp src/parse/parse_model.cpp src/parse/expr_parser.cpp src/parse/scene_request.cpp
     src/parse/parse_frames.cpp src/kinematics/frames.cpp src/kinematics/joints.cpp src/kinematics/points.cpp
-    src/kinematics/wheels.cpp src/kinematics/closures.cpp src/kinematics/resolve.cpp src/derive/calculus.cpp)
+    src/kinematics/wheels.cpp src/kinematics/ground.cpp src/kinematics/closures.cpp src/kinematics/resolve.cpp src/derive/calculus.cpp)
   target_include_directories(fuzz_parsers PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_compile_definitions(fuzz_parsers PRIVATE MAGGI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(fuzz_parsers PRIVATE PkgConfig::GINAC fmt::fmt yaml-cpp Eigen3::Eigen Boost::headers

@@ -14,6 +14,7 @@ add_library(maggi_core STATIC
   kinematics/joints.cpp
   kinematics/points.cpp
   kinematics/wheels.cpp
+  kinematics/ground.cpp
   kinematics/closures.cpp
   kinematics/resolve.cpp
   derive/calculus.cpp

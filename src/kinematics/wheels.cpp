@@ -88,6 +88,10 @@ bool add_wheel_rows(Context& ctx) {
       continue;
     }
     const Vec3 a = column(F->R, w.axle_axis);
+    if (w.ground) {  // a plane or curved ground z = h(x, y): ground.cpp
+      ok = add_ground_wheel_rows(ctx, w, body, *G, a) && ok;
+      continue;
+    }
     const char* flat_hint =
         "the contact point of a wheel lying flat is undetermined: take the axle along an axis that stays "
         "off the vertical (e.g. the wheel frame's y for a wheel in its x-z plane), or coordinates whose zero "

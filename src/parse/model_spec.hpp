@@ -232,6 +232,16 @@ struct WheelSpec {
   // full no-slip along N's x and y (rows NAME_x, NAME_y) or along the wheel's rolling and lateral
   // directions (NAME_roll, NAME_slip): the same constraint, the reactions in other axes
   enum class Rows { ground, wheel } rows = Rows::ground;
+  // `ground:` the surface z = h(x, y) it rolls on instead of z = 0 (README "Wheels on a surface z =
+  // h(x, y)"): a plane in closed form, a curved surface with the contact's x, y as two coordinates.
+  struct Ground {
+    ExprField height;                     // in x, y (the placeholders below) and parameters
+    GiNaC::symbol x{"x"}, y{"y"};         // a ground point's space x, y, local to `height`
+    std::array<std::string, 2> contact;   // coordinates: the contact's x, y; empty for a plane
+    std::array<SourceLoc, 2> contact_locs;
+    SourceLoc loc;
+  };
+  std::optional<Ground> ground;
 };
 
 // A loop closed at two points: P - Q = 0 (its identically-zero components dropped).

@@ -34,7 +34,12 @@ const char* kWheelHint =
     "(a knife "
     "edge: only across the wheel); for full, `rows: ground` (along N's x and y, default) or `wheel` (rolling "
     "and "
-    "lateral directions)";
+    "lateral directions); `ground: {height: h(x, y)}` for a plane other than z = 0, with `contact: [X, Y]` "
+    "(two coordinates, the contact's x and y) for a curved ground";
+const char* kGroundHint =
+    "`ground: {height: \"h0 + sx*x + sy*y\"}` (a plane z = h(x, y), x and y a ground point's space "
+    "coordinates) or, for a curved ground, `ground: {height: \"k*(x^2 + y^2)\", contact: [xc, yc]}` with xc, "
+    "yc two declared coordinates, the contact point's x and y";
 const char* kClosureHint = "a closure has `points: [P, Q]`, the two points the loop brings together";
 
 // Keys of a mapping, each once and from `allowed`; false after reporting.
@@ -279,6 +284,35 @@ void read_joints(const YAML::Node& map, const YamlReader& r, ModelSpec& s) {
   }
 }
 
+// `ground: {height: h, contact: [X, Y]}`: what the height and contact coordinates mean is checked in
+// src/kinematics/ground.cpp
+static bool read_ground(const YAML::Node& node, const YamlReader& r, WheelSpec& w) {
+  WheelSpec::Ground g;
+  g.loc = r.loc(node);
+  std::map<std::string, YAML::Node> k;
+  std::map<std::string, SourceLoc> locs;
+  if (!keys_of(node, {"height", "contact"}, "a ground", kGroundHint, r, k, locs)) return false;
+  if (!k.count("height")) {
+    r.d.error(g.loc, "a ground needs `height`", kGroundHint);
+    return false;
+  }
+  g.height = r.height(k["height"], g.x, g.y);
+  if (k.count("contact")) {
+    const YAML::Node& c = k["contact"];
+    if (!c.IsSequence() || c.size() != 2) {
+      r.d.error(r.loc(c), "`contact` is [X, Y], the two coordinates of the contact point's x and y",
+                kGroundHint);
+      return false;
+    }
+    for (int i = 0; i < 2; ++i) {
+      if (!name_of(c[i], "contact coordinate", r, g.contact[i])) return false;
+      g.contact_locs[i] = r.loc(c[i]);
+    }
+  }
+  w.ground = std::move(g);
+  return true;
+}
+
 void read_wheels(const YAML::Node& map, const YamlReader& r, ModelSpec& s) {
   if (!mapping_of_names(map, "wheels", kWheelHint, r)) return;
   std::map<std::string, SourceLoc> seen;
@@ -289,7 +323,7 @@ void read_wheels(const YAML::Node& map, const YamlReader& r, ModelSpec& s) {
     if (!new_name(w.name, w.loc, "wheel", "", seen, r)) continue;
     std::map<std::string, YAML::Node> k;
     std::map<std::string, SourceLoc> locs;
-    if (!keys_of(it->second, {"body", "centre", "axle", "radius", "tube", "no_slip", "rows"}, "a wheel",
+    if (!keys_of(it->second, {"body", "centre", "axle", "radius", "tube", "no_slip", "rows", "ground"}, "a wheel",
                  kWheelHint, r, k, locs))
       continue;
     if (!k.count("body") || !k.count("centre") || !k.count("axle") || !k.count("radius")) {
@@ -345,11 +379,15 @@ void read_wheels(const YAML::Node& map, const YamlReader& r, ModelSpec& s) {
         continue;
       }
     }
-    // the rows it makes are named NAME_x, NAME_y (or NAME_roll), NAME_slip, NAME_height: reactions
-    // carry the names
+    if (k.count("ground") && !read_ground(k["ground"], r, w)) continue;
+    // the rows it makes are named NAME_x, NAME_y (or NAME_roll), NAME_slip, NAME_height (on a curved
+    // ground NAME_plane, NAME_rim, NAME_tangent instead): reactions carry the names
     bool ok = true;
     for (const char* suffix : {"_x", "_y", "_roll", "_slip", "_height"})
       ok = ok && r.declare(w.name + suffix, w.loc, "constraint");
+    if (w.ground && !w.ground->contact[0].empty())
+      for (const char* suffix : {"_plane", "_rim", "_tangent"})
+        ok = ok && r.declare(w.name + suffix, w.loc, "constraint");
     if (!ok) continue;
     s.wheels.push_back(std::move(w));
   }

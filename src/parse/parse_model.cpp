@@ -248,7 +248,15 @@ class ModelParser {
           [this](const YAML::Node& n, const char* what) { return expression(n, what, kNoVelocity); },
           [this](const YAML::Node& n, const char* what) { return vector(n, what); },
           [this](const std::string& n, const SourceLoc& l, const std::string& w) { return check_identifier(n, l, w); },
-          [this](const std::string& n, const SourceLoc& l, const std::string& w) { return declare(n, l, w); }};
+          [this](const std::string& n, const SourceLoc& l, const std::string& w) { return declare(n, l, w); },
+          [this](const YAML::Node& n, const GiNaC::symbol& x, const GiNaC::symbol& y) {
+            const auto saved = ctx_.symbols;
+            ctx_.symbols["x"] = {SymbolEntry::Kind::constant, x, {}};
+            ctx_.symbols["y"] = {SymbolEntry::Kind::constant, y, {}};
+            ExprField f = expression(n, "ground height", kNoVelocity);
+            ctx_.symbols = saved;
+            return f;
+          }};
       if (keys.count("frames")) detail::read_frames(keys["frames"], r, s);
       if (keys.count("points")) detail::read_points(keys["points"], r, s);
       if (keys.count("joints")) detail::read_joints(keys["joints"], r, s);

@@ -18,6 +18,7 @@ add_executable(test_run
   test_work_precision.cpp
   test_frames.cpp
   test_quaternion.cpp
+  test_ground.cpp
   ${PROJECT_SOURCE_DIR}/tests/support/allocation_counter.cpp)
 target_include_directories(test_run PRIVATE ${CATCH2_INCLUDE_DIR} ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(test_run PRIVATE maggi_run maggi_core fmt::fmt)
@@ -27,6 +28,6 @@ target_compile_definitions(test_run PRIVATE
 maggi_warnings(test_run)
 
 foreach(area time_function scene compile_cache contract integrators commands hard_cases formulations
-             stabilization specialization linearize evaluator user_facing work_precision frames quaternion)
+             stabilization specialization linearize evaluator user_facing work_precision frames quaternion ground)
   add_test(NAME run.${area} COMMAND test_run "[${area}]")
 endforeach()

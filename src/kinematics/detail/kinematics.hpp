@@ -99,6 +99,8 @@ JointMotion joint_motion(const Context& ctx, const JointSpec& j);
 bool resolve_points(Context& ctx);
 // wheels.cpp, closures.cpp: their rows appended to s.rolling and s.holonomic_constraints.
 bool add_wheel_rows(Context& ctx);
+// ground.cpp: the rows of wheel w (on body `body`, centre G, axle a) on its `ground:` z = h(x, y).
+bool add_ground_wheel_rows(Context& ctx, const WheelSpec& w, int body, const Vec3& G, const Vec3& a);
 bool add_closure_rows(Context& ctx);
 
 std::string names_of(const std::map<std::string, FrameMotion>& m);

@@ -22,6 +22,8 @@ struct YamlReader {
   std::function<VectorField(const YAML::Node&, const char* what)> vector;    // [a, b, c] or [a, b]
   std::function<bool(const std::string&, const SourceLoc&, const std::string&)> check_identifier;
   std::function<bool(const std::string&, const SourceLoc&, const std::string&)> declare;  // a row name
+  // a ground's height h(x, y): x and y name the two symbols given (shadowing model names x, y)
+  std::function<ExprField(const YAML::Node&, const GiNaC::symbol&, const GiNaC::symbol&)> height;
 };
 
 void read_frames(const YAML::Node& map, const YamlReader& r, ModelSpec& s);
