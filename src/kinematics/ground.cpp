@@ -10,7 +10,9 @@
 //
 // A plane (h linear in x, y with constant coefficients: n is the same everywhere) needs no
 // implicit solve: P = G - R u - rho n in closed form, the generalization of wheels.cpp's e_z to n;
-// the contact condition is the height row P_z - h(P_x, P_y) = 0 (`NAME_height`).
+// the contact condition is the height row (`NAME_height`), P's distance from the plane,
+// n.(P - (0, 0, h0)) = n.G - R sqrt(1 - (n.a)^2) - rho - h0 n_z = 0 (n.u = sqrt(1 - (n.a)^2)): the
+// flat ground's z_G - R sqrt(1 - a_z^2) - rho with e_z replaced by n, P_z - h(P_x, P_y) times n_z.
 //
 // A curved ground takes the contact's x, y as two coordinates (xc, yc) the model declares
 // (`contact: [xc, yc]`); P = (xc, yc, h(xc, yc)) lies on the ground by construction, and with
@@ -119,6 +121,7 @@ bool add_ground_wheel_rows(Context& ctx, const WheelSpec& w, int body, const Vec
   rc.body = body;
   rc.contact.loc = w.centre_loc;
   Vec3 n, nn;  // the unit normal at P, and the same unnormalized (-h_x, -h_y, 1)
+  Vec3 t;      // the rolling direction a x n / |a x n|
   std::vector<HolonomicConstraint> rows;
   auto row = [&](const std::string& suffix, const ex& f) {
     HolonomicConstraint hc;
@@ -139,11 +142,13 @@ bool add_ground_wheel_rows(Context& ctx, const WheelSpec& w, int body, const Vec
     for (int i = 0; i < 3; ++i) u[i] = (n[i] - na * a[i]) / root;
     const Vec3 P = sub(sub(G, scale(u, R)), scale(n, rho));
     rc.contact.value = P;
-    const Vec3 t = scale(axn, 1 / root);
-    // the height row, unless the coordinates keep the wheel on the plane: identically zero
-    // symbolically, or to rounding (1e-12 relative) at three configurations, where a row that is not
-    // zero is O(1)
-    const ex height = P[2] - h.subs(lst{g.x == P[0], g.y == P[1]});
+    t = scale(axn, 1 / root);
+    // the height row: P's distance from the plane, n.(P - (0, 0, h0)) with n.u = sqrt(1 - (n.a)^2),
+    // = n.G - R sqrt(1 - (n.a)^2) - rho - h0 n_z (P_z - h(P_x, P_y) times n_z, without P's terms),
+    // unless the coordinates keep the wheel on the plane: identically zero symbolically, or to
+    // rounding (1e-12 relative) at three configurations, where a row that is not zero is O(1)
+    const ex h0 = h.subs(lst{g.x == 0, g.y == 0});
+    const ex height = dot(n, G) - R * root - rho - h0 * n[2];
     bool zero = normal(height).is_zero();
     if (!zero) {
       zero = true;
@@ -162,23 +167,6 @@ bool add_ground_wheel_rows(Context& ctx, const WheelSpec& w, int body, const Vec
         return false;
       }
       row("_height", height);
-    }
-    auto direction = [&](const Vec3& v) {
-      VectorField f;
-      f.value = v;
-      f.loc = w.axle_loc;
-      return f;
-    };
-    if (w.no_slip == WheelSpec::NoSlip::full && w.rows == WheelSpec::Rows::ground) {
-      rc.directions = {direction({1, 0, 0}), direction({0, 1, 0})};
-      rc.names = {w.name + "_x", w.name + "_y"};
-    } else {
-      if (w.no_slip == WheelSpec::NoSlip::full) {
-        rc.directions.push_back(direction(t));
-        rc.names.push_back(w.name + "_roll");
-      }
-      rc.directions.push_back(direction(cross(n, t)));
-      rc.names.push_back(w.name + "_slip");
     }
   } else {
     // the contact coordinates: declared, two different ones
@@ -217,24 +205,24 @@ bool add_ground_wheel_rows(Context& ctx, const WheelSpec& w, int body, const Vec
     row("_rim", dot(d, d) - R * R);
     row("_tangent", dot(nn, cross(a, d)));
     rc.contact.value = P;
-    auto direction = [&](const Vec3& v) {
-      VectorField f;
-      f.value = v;
-      f.loc = w.axle_loc;
-      return f;
-    };
-    if (w.no_slip == WheelSpec::NoSlip::full && w.rows == WheelSpec::Rows::ground) {
-      rc.directions = {direction({1, 0, 0}), direction({0, 1, 0})};
-      rc.names = {w.name + "_x", w.name + "_y"};
-    } else {
-      const Vec3 t = scale(axn, 1 / sqrt(axn2));
-      if (w.no_slip == WheelSpec::NoSlip::full) {
-        rc.directions.push_back(direction(t));
-        rc.names.push_back(w.name + "_roll");
-      }
-      rc.directions.push_back(direction(cross(n, t)));
-      rc.names.push_back(w.name + "_slip");
+    t = scale(axn, 1 / sqrt(axn2));
+  }
+  auto direction = [&](const Vec3& v) {
+    VectorField f;
+    f.value = v;
+    f.loc = w.axle_loc;
+    return f;
+  };
+  if (w.no_slip == WheelSpec::NoSlip::full && w.rows == WheelSpec::Rows::ground) {
+    rc.directions = {direction({1, 0, 0}), direction({0, 1, 0})};
+    rc.names = {w.name + "_x", w.name + "_y"};
+  } else {
+    if (w.no_slip == WheelSpec::NoSlip::full) {
+      rc.directions.push_back(direction(t));
+      rc.names.push_back(w.name + "_roll");
     }
+    rc.directions.push_back(direction(cross(n, t)));
+    rc.names.push_back(w.name + "_slip");
   }
   s.rolling.push_back(rc);
   for (auto& r : rows) s.holonomic_constraints.push_back(std::move(r));

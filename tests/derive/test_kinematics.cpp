@@ -174,3 +174,60 @@ TEST_CASE("a leaning disk's and a torus' contact point is the lowest point in cl
     CHECK_FALSE(d.all()[0].hint.empty());
   }
 }
+
+TEST_CASE("on an incline (ground: {height}) the contact point and the knife edge's direction are the plane's",
+          "[kinematics]") {
+  // T: the incline, the space axes turned by 0.3 about y (T.z = (sin 0.3, 0, cos 0.3), the plane
+  // z = -tan(0.3) x); C = T (x, y, 0) is on it, and G = C + r B.z (+ rho T.z for a torus) puts the
+  // wheel on it at every q: the wheel must find C, and no height row (zero to rounding)
+  const std::string frames =
+      "frames:\n  T: {rotation: [{parent_y: 0.3}]}\n  A: {parent: T, rotation: [{own_z: psi}]}\n"
+      "  B: {parent: A, rotation: [{own_x: theta}]}\n  D: {parent: B, rotation: [{own_y: phi}]}\n"
+      "points:\n  C: {frame: T, at: [x, y, 0]}\n  H: {from: C, frame: T, at: [0, 0, rho]}\n"
+      "  G: {from: C, frame: B, at: [0, 0, r]}\n  K: {from: H, frame: B, at: [0, 0, r]}\n";
+  const std::string ground = ", ground: {height: \"-tan(0.3)*x\"}}\n";
+  auto at = [](const ex& e, const Syms& v, double x, double y, double psi, double th) {
+    const ex n = e.subs(lst{v.x == x, v.y == y, v.psi == psi, v.th == th, v.phi == 0.7, v.r == 0.5, v.rho == 0.1})
+                     .evalf();
+    REQUIRE(is_a<numeric>(n));
+    return ex_to<numeric>(n).to_double();
+  };
+  const double b = 0.3;
+  const double states[][4] = {{0.2, -0.4, 0.9, 0.3}, {-1.1, 0.6, -2.0, -0.8}, {0.0, 1.3, 2.7, 1.1}};
+  SECTION("thin disk and torus: the contact is C, no height row") {
+    for (const char* centre : {"G", "K"}) {
+      const bool torus = std::string(centre) == "K";
+      auto m = parsed(frames + "bodies:\n  - {name: d, type: rigid, mass: m, inertia: [1, 2, 1], point: " + centre +
+                      ", frame: D}\nwheels:\n  w: {body: d, centre: " + centre +
+                      ", axle: {frame: D, axis: y}, radius: r" + (torus ? ", tube: rho" : "") + ground + kSpeeds);
+      Syms v(m);
+      INFO(centre);
+      REQUIRE(m.rolling.size() == 1);
+      CHECK(m.holonomic_constraints.empty());
+      const auto& c = m.rolling[0].contact.value;
+      for (const auto& s : states) {
+        const double Cx = std::cos(b) * s[0], Cy = s[1], Cz = -std::sin(b) * s[0];
+        // double evaluation of sqrt(1 - (n.a)^2) and the rotations: 1e-14 of |C| ~ 1
+        CHECK(std::abs(at(c[0], v, s[0], s[1], s[2], s[3]) - Cx) < 1e-14);
+        CHECK(std::abs(at(c[1], v, s[0], s[1], s[2], s[3]) - Cy) < 1e-14);
+        CHECK(std::abs(at(c[2], v, s[0], s[1], s[2], s[3]) - Cz) < 1e-14);
+      }
+    }
+  }
+  SECTION("knife edge: one row across the wheel in the plane, along A.y") {
+    auto m = parsed(frames + "bodies:\n  - {name: d, type: rigid, mass: m, inertia: [1, 2, 1], point: G, frame: D}\n" +
+                    "wheels:\n  w: {body: d, centre: G, axle: {frame: D, axis: y}, radius: r, no_slip: lateral" +
+                    ground + kSpeeds);
+    Syms v(m);
+    REQUIRE(m.rolling.size() == 1);
+    REQUIRE(m.rolling[0].directions.size() == 1);
+    CHECK(m.rolling[0].names == std::vector<std::string>{"w_slip"});
+    const auto& l = m.rolling[0].directions[0].value;
+    for (const auto& s : states) {
+      // A.y = Ry(b) Rz(psi) e_y = (-cos(b) sin(psi), cos(psi), sin(b) sin(psi))
+      CHECK(std::abs(at(l[0], v, s[0], s[1], s[2], s[3]) + std::cos(b) * std::sin(s[2])) < 1e-14);
+      CHECK(std::abs(at(l[1], v, s[0], s[1], s[2], s[3]) - std::cos(s[2])) < 1e-14);
+      CHECK(std::abs(at(l[2], v, s[0], s[1], s[2], s[3]) - std::sin(b) * std::sin(s[2])) < 1e-14);
+    }
+  }
+}

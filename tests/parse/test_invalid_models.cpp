@@ -50,6 +50,12 @@ const Expected kCases[] = {
     {"malformed_wheel_vertical_axle.yaml", 13, 39, "the axle is along the ground normal in every configuration"},
     {"malformed_wheel_flat_at_reference.yaml", 16, 39, "the axle is along the ground normal at the reference"},
     {"malformed_closure_unknown_point.yaml", 10, 21, "unknown point 'Q'"},
+    // wheels on a ground z = h(x, y) (issue 16, item 3)
+    {"malformed_ground_axle_along_normal.yaml", 15, 39, "the axle is along the ground's normal in every configuration"},
+    {"malformed_ground_curved_flat_at_reference.yaml", 19, 11, "the axle is along the ground's normal at the reference"},
+    {"malformed_ground_curved_without_contact.yaml", 15, 88, "is not a plane; its contact point is implicit"},
+    {"malformed_ground_contact_not_coordinate.yaml", 14, 119, "'yc' is not a coordinate"},
+    {"malformed_ground_moving.yaml", 15, 88, "the ground's height depends on the coordinates or t"},
     {"malformed_yaml_depth.yaml", 5, 1218, "the YAML nests deeper than 500 levels (yaml-cpp's limit)"},
     // quaternion orientation (issue 16)
     {"malformed_quaternion_size.yaml", 6, 32, "a quaternion names four coordinates, not 3"},

@@ -19,7 +19,8 @@ add_executable(test_run
   test_frames.cpp
   test_quaternion.cpp
   test_ground.cpp
-  ${PROJECT_SOURCE_DIR}/tests/support/allocation_counter.cpp)
+  ${PROJECT_SOURCE_DIR}/tests/support/allocation_counter.cpp
+  ${PROJECT_SOURCE_DIR}/tests/support/routh_voss.cpp)
 target_include_directories(test_run PRIVATE ${CATCH2_INCLUDE_DIR} ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(test_run PRIVATE maggi_run maggi_core fmt::fmt)
 target_compile_definitions(test_run PRIVATE

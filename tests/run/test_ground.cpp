@@ -18,6 +18,7 @@
 #include "run/report.hpp"
 #include "run/session.hpp"
 #include "support.hpp"
+#include "support/routh_voss.hpp"
 #include "support/tolerance.hpp"
 
 using namespace maggi::run;
@@ -269,4 +270,32 @@ TEST_CASE("rolling_disk_bowl: T + V conserved and the contact rows held along a 
   CHECK(drift < 1e-10);
   CHECK(res.position < 1e-10);
   CHECK(res.velocity < 1e-12);  // velocity rows hold by construction (q' from the speeds)
+}
+
+TEST_CASE("the incline's and the bowl's rhs agree with the Routh-Voss multiplier formulation", "[ground]") {
+  for (const char* model : {kIncline, kBowl}) {
+    INFO(model);
+    const auto M = tape_at(source_path(model));
+    const maggi::test::RouthVoss rv(source_path(model));
+    REQUIRE(2 * rv.n() - rv.m() == M->n_state);  // x = [q, w]
+    REQUIRE(rv.m() == M->n_constraints);
+    std::mt19937 gen(1617);
+    std::uniform_real_distribution<double> u(-1, 1), scale(0.7, 1.4);
+    double worst = 0;
+    for (int trial = 0; trial < 40; ++trial) {
+      std::vector<double> x(std::size_t(M->n_state)), p(M->default_parameters), in(std::size_t(M->n_inputs), 0.0);
+      for (double& v : x) v = u(gen);
+      x[4] = 1.2 * u(gen);  // the lean, off lying flat (both models' theta is the 5th coordinate)
+      for (double& v : p) v *= scale(gen);
+      std::vector<double> xd(x.size()), rxd, rlam;
+      M->f64.rhs(0.3, x.data(), p.data(), in.data(), xd.data());
+      rv.evaluate(0.3, x, p, in, rxd, rlam);
+      // two formulations (Maggi's equations with the rows' block solve against the saddle-point
+      // system of Eqs. 16-17 by Eigen): test_generated's bound for every emitted model, 1e-10
+      MAGGI_CHECK_VECTORS(xd, rxd, 1e-10, std::string(model) + " xdot");
+      for (std::size_t i = 0; i < xd.size(); ++i)
+        worst = std::max(worst, std::abs(xd[i] - rxd[i]) / (1 + maggi::test::norm_inf(rxd)));
+    }
+    WARN(model << ": largest |rhs - Routh-Voss| / (1 + |rhs|) over 40 states " << worst);
+  }
 }
