@@ -3,7 +3,8 @@
 // contact written by hand in the incline's axes (tests/run/fixtures/rolling_disk_incline_hand.yaml);
 // the curved-ground formulation (the contact's x, y as coordinates, three contact rows) on the same
 // plane against the closed form; T + V conserved on the incline and, along a simulated trajectory,
-// in the bowl (models/rolling_disk_bowl.yaml), whose contact rows keep their residuals small. Every
+// in the bowl (models/rolling_disk_bowl.yaml), whose contact rows keep their residuals small, and both
+// against the Routh-Voss multiplier formulation (tests/support/routh_voss.hpp). Every
 // model runs on the tape evaluator (no compile).
 #include <Eigen/Dense>
 #include <catch2/catch.hpp>
@@ -122,9 +123,10 @@ TEST_CASE("a disk on an incline written with ground: {height} gives the hand-rot
       // The same equations, the rows scaled (the height row by 1/cos(beta)) and recombined (x, y
       // against the incline's axes), the contact point through sqrt(1 - (n.a)^2) instead of B.z:
       // double roundings amplified by the rows' solve, whose pivots divide by cos(theta) >= 0.36.
-      // Measured largest |difference| / (1 + |rhs|) over the 200 states: 1.2e-15 (rows: ground) and
-      // 1.3e-15 (rows: wheel), printed below; 1e-12 leaves a factor ~800 and still separates any
-      // modelling difference (a wrong term is O(1) relative).
+      // Measured largest |difference| / (1 + |rhs|) over the 200 states: 6.3e-15 (rows: ground) and
+      // 1.6e-14 (rows: wheel), printed below (GiNaC's term order, hence the roundings, varies from
+      // run to run); 1e-12 leaves a factor ~60 and still separates any modelling difference (a
+      // wrong term is O(1) relative).
       double worst = 0;
       for (int i = 0; i < M->n_state; ++i) {
         const double diff = std::abs(a[std::size_t(i)] - b[std::size_t(i)]);
@@ -191,7 +193,7 @@ TEST_CASE("the curved-ground rows (contact coordinates) on a plane give the clos
   const double beta = parameter(*closed, "beta"), r = parameter(*closed, "r");
   std::mt19937 gen(1616);
   std::uniform_real_distribution<double> u(-1, 1);
-  auto contact = [&](const double* q) {  // C = G - r B.z
+  auto contact = [&](const double* q) -> Vector3d {  // C = G - r B.z (a value: no Eigen expression)
     return Vector3d(q[0], q[1], q[2]) - r * lean_axes(beta, q[3], q[4]).col(2);
   };
   double worst = 0, worst_rate = 0;
@@ -208,13 +210,16 @@ TEST_CASE("the curved-ground rows (contact coordinates) on a plane give the clos
     std::vector<double> pos(3);
     std::vector<double> in(std::size_t(general->n_inputs), 0.0);
     general->f64.position_residuals(0, xg.data(), par.data(), in.data(), pos.data());
+    INFO("position residuals " << pos[0] << " " << pos[1] << " " << pos[2] << " at xc " << C.x() << ", yc "
+                               << C.y() << ", X " << x[0] << ", Z " << x[2]);
     for (double v : pos) REQUIRE(std::abs(v) < 1e-12);  // a consistent state (the rows are O(1) off it)
     const auto a = rhs_of(*closed, x, par), b = rhs_of(*general, xg, par);
     double size = 0;
     for (double v : a) size = std::max(size, std::abs(v));
     // the common components: the same motion through other rows (3 contact rows of the two extra
     // coordinates instead of the closed form's height row); roundings amplified by the rows' solve
-    // (measured largest 1.1e-14 relative, printed below; 1e-12 leaves a factor ~90)
+    // (measured largest 3.9e-15 and 8.3e-15 relative in two runs, printed below; 1e-12 leaves a
+    // factor ~100)
     for (int i = 0; i < closed->n_state; ++i) {
       const int j = i < 6 ? i : i + 2;
       INFO("trial " << trial << " " << closed->state_names[std::size_t(i)] << ": " << a[std::size_t(i)]
@@ -223,7 +228,8 @@ TEST_CASE("the curved-ground rows (contact coordinates) on a plane give the clos
       worst = std::max(worst, std::abs(a[std::size_t(i)] - b[std::size_t(j)]) / (1 + size));
     }
     // xc', yc' are the contact point's velocity dC/dt along q' (central difference, step 1e-5:
-    // truncation ~1e-10 of |C''| ~ 10, rounding 1e-16/1e-5; 1e-8 leaves a factor ~100)
+    // truncation ~1e-10 of |C'''| ~ 10, rounding 1e-16/1e-5; measured largest 4.6e-11, 1e-8 x (1 +
+    // |rhs|) leaves a factor > 200)
     const double h = 1e-5;
     std::vector<double> qp(x.begin(), x.begin() + 6), qm(qp);
     for (int i = 0; i < 6; ++i) {
@@ -256,24 +262,41 @@ TEST_CASE("rolling_disk_bowl: T + V conserved and the contact rows held along a 
     reach = std::max(reach, std::hypot(tr.row(k)[ixc], tr.row(k)[iyc]));
     lean = std::max(lean, std::abs(tr.row(k)[ith]));
   }
+  // the Routh-Voss multiplier formulation (Eqs. 16-17, assembled independently from the model
+  // file) at every 10th output: on the trajectory, not at random states, which for the bowl lie off
+  // the contact rows and near their singular set (a pivot determinant that vanishes with them)
+  const maggi::test::RouthVoss rv(source_path(kBowl));
+  double worst_rv = 0;
+  for (std::size_t k = 0; k < tr.t.size(); k += 10) {
+    const std::vector<double> x(tr.row(k), tr.row(k) + B->n_state);
+    std::vector<double> xd(x.size()), rxd, rlam, in(std::size_t(B->n_inputs), 0.0);
+    B->f64.rhs(tr.t[k], x.data(), pb.p.data(), in.data(), xd.data());
+    rv.evaluate(tr.t[k], x, pb.p, in, rxd, rlam);
+    // test_generated's bound for every emitted model against Routh-Voss, 1e-10 (measured 5.7e-14)
+    MAGGI_CHECK_VECTORS(xd, rxd, 1e-10, "bowl xdot at t = " + std::to_string(tr.t[k]));
+    for (std::size_t i = 0; i < xd.size(); ++i)
+      worst_rv = std::max(worst_rv, std::abs(xd[i] - rxd[i]) / (1 + maggi::test::norm_inf(rxd)));
+  }
   const ResidualMaxima res = residual_maxima(pb, tr);
   INFO(st.steps << " steps, " << st.rhs_evals << " rhs; relative energy drift " << drift
                 << "; largest |contact| " << reach << ", |theta| " << lean << "; residuals: position "
                 << res.position << ", velocity " << res.velocity);
   WARN("rolling_disk_bowl: " << st.steps << " steps, energy drift " << drift << ", position residual "
-                             << res.position << ", reach " << reach);
+                             << res.position << ", reach " << reach
+                             << ", largest |rhs - Routh-Voss| / (1 + |rhs|) " << worst_rv);
   // it climbs the bowl's side (slope 2 k rho ~ 0.3 at the reach), where the normal is not e_z
   CHECK(reach > 0.25);
-  // the scene's dopri5 at rtol 1e-12 over 10 time units: measured drift and position residual
-  // ~1e-13..1e-12 (the contact rows are integrated, not projected: they drift with the local
-  // error); 1e-10 leaves two orders of margin, and a wrong contact point does work O(1)
+  // the scene's dopri5 at rtol 1e-12 over 3 time units, 2954 steps: measured relative drift 6.5e-13
+  // and position residual 2.6e-13 (the contact rows are integrated, not projected: they drift with
+  // the local error); 1e-10 leaves two orders of margin, and a wrong contact point does work O(1)
   CHECK(drift < 1e-10);
   CHECK(res.position < 1e-10);
   CHECK(res.velocity < 1e-12);  // velocity rows hold by construction (q' from the speeds)
 }
 
-TEST_CASE("the incline's and the bowl's rhs agree with the Routh-Voss multiplier formulation", "[ground]") {
-  for (const char* model : {kIncline, kBowl}) {
+TEST_CASE("the incline's rhs agrees with the Routh-Voss multiplier formulation at random states",
+          "[ground]") {
+  for (const char* model : {kIncline}) {
     INFO(model);
     const auto M = tape_at(source_path(model));
     const maggi::test::RouthVoss rv(source_path(model));
@@ -283,15 +306,17 @@ TEST_CASE("the incline's and the bowl's rhs agree with the Routh-Voss multiplier
     std::uniform_real_distribution<double> u(-1, 1), scale(0.7, 1.4);
     double worst = 0;
     for (int trial = 0; trial < 40; ++trial) {
-      std::vector<double> x(std::size_t(M->n_state)), p(M->default_parameters), in(std::size_t(M->n_inputs), 0.0);
+      std::vector<double> x(std::size_t(M->n_state)), p(M->default_parameters),
+          in(std::size_t(M->n_inputs), 0.0);
       for (double& v : x) v = u(gen);
-      x[4] = 1.2 * u(gen);  // the lean, off lying flat (both models' theta is the 5th coordinate)
+      x[4] = 1.2 * u(gen);  // the lean, off lying flat
       for (double& v : p) v *= scale(gen);
       std::vector<double> xd(x.size()), rxd, rlam;
       M->f64.rhs(0.3, x.data(), p.data(), in.data(), xd.data());
       rv.evaluate(0.3, x, p, in, rxd, rlam);
       // two formulations (Maggi's equations with the rows' block solve against the saddle-point
       // system of Eqs. 16-17 by Eigen): test_generated's bound for every emitted model, 1e-10
+      // (measured 3.6e-15)
       MAGGI_CHECK_VECTORS(xd, rxd, 1e-10, std::string(model) + " xdot");
       for (std::size_t i = 0; i < xd.size(); ++i)
         worst = std::max(worst, std::abs(xd[i] - rxd[i]) / (1 + maggi::test::norm_inf(rxd)));
