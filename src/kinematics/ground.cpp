@@ -10,9 +10,9 @@
 //
 // A plane (h linear in x, y with constant coefficients: n is the same everywhere) needs no
 // implicit solve: P = G - R u - rho n in closed form, the generalization of wheels.cpp's e_z to n;
-// the contact condition is the height row (`NAME_height`), P's distance from the plane,
-// n.(P - (0, 0, h0)) = n.G - R sqrt(1 - (n.a)^2) - rho - h0 n_z = 0 (n.u = sqrt(1 - (n.a)^2)): the
-// flat ground's z_G - R sqrt(1 - a_z^2) - rho with e_z replaced by n, P_z - h(P_x, P_y) times n_z.
+// the contact condition is the height row (`NAME_height`), P's distance from the plane times |N|,
+// N = (-h_x, -h_y, 1): N.(P - (0, 0, h0)) = N.G - R |a x N| - rho |N| - h0 = 0 (N.u = |a x N|), the
+// flat ground's z_G - R sqrt(1 - a_z^2) - rho with e_z replaced by N; it equals P_z - h(P_x, P_y).
 //
 // A curved ground takes the contact's x, y as two coordinates (xc, yc) the model declares
 // (`contact: [xc, yc]`); P = (xc, yc, h(xc, yc)) lies on the ground by construction, and with
@@ -131,24 +131,26 @@ bool add_ground_wheel_rows(Context& ctx, const WheelSpec& w, int body, const Vec
   };
 
   if (!curved) {
+    // with N = (-h_x, -h_y, 1) unnormalized, |a x N| = sqrt(N.N - (N.a)^2) = |N| sqrt(1 - (n.a)^2):
+    // u = (N - (N.a) a) / |a x N| needs no |N|, nor does the height row times |N| (a constant)
     nn = {-hx, -hy, 1};
     const ex norm = sqrt(1 + hx * hx + hy * hy);
     n = scale(nn, 1 / norm);
-    const ex na = dot(n, a);
-    const Vec3 axn = cross(a, n);
+    const ex Na = dot(nn, a);
+    const Vec3 axn = cross(a, nn);
     if (!axle_off_normal(ctx, w, dot(axn, axn))) return false;
-    const ex root = sqrt(1 - na * na);  // |a x n|
+    const ex root = sqrt(dot(nn, nn) - Na * Na);  // |a x N|
     Vec3 u;
-    for (int i = 0; i < 3; ++i) u[i] = (n[i] - na * a[i]) / root;
-    const Vec3 P = sub(sub(G, scale(u, R)), scale(n, rho));
+    for (int i = 0; i < 3; ++i) u[i] = (nn[i] - Na * a[i]) / root;
+    const Vec3 P = sub(G, add(scale(u, R), rho.is_zero() ? Vec3{0, 0, 0} : scale(n, rho)));
     rc.contact.value = P;
     t = scale(axn, 1 / root);
-    // the height row: P's distance from the plane, n.(P - (0, 0, h0)) with n.u = sqrt(1 - (n.a)^2),
-    // = n.G - R sqrt(1 - (n.a)^2) - rho - h0 n_z (P_z - h(P_x, P_y) times n_z, without P's terms),
-    // unless the coordinates keep the wheel on the plane: identically zero symbolically, or to
-    // rounding (1e-12 relative) at three configurations, where a row that is not zero is O(1)
+    // the height row: P's distance from the plane times |N|, N.(P - (0, 0, h0)) with N.u = |a x N|,
+    // = N.G - R |a x N| - rho |N| - h0 (P_z - h(P_x, P_y), without P's terms), unless the
+    // coordinates keep the wheel on the plane: identically zero symbolically, or to rounding (1e-12
+    // relative) at three configurations, where a row that is not zero is O(1)
     const ex h0 = h.subs(lst{g.x == 0, g.y == 0});
-    const ex height = dot(n, G) - R * root - rho - h0 * n[2];
+    const ex height = dot(nn, G) - R * root - rho * norm - h0;
     bool zero = normal(height).is_zero();
     if (!zero) {
       zero = true;
