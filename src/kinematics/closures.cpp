@@ -23,6 +23,9 @@ bool add_closure_rows(Context& ctx) {
     const Vec3 gap = sub(*P, *Q);
     int rows = 0;
     for (int i = 0; i < 3; ++i) {
+      // expand(), not normal(): a gap is a polynomial in q and sines, and normal() creates temporary
+      // symbols, which shift GiNaC's term order (and so CSE's counts) for everything derived after
+      // (fourbar_frames: 315 rhs operations with it, 313 as fourbar_cartesian without)
       if (gap[i].expand().is_zero()) continue;
       std::ostringstream text;
       text << gap[i];
