@@ -7,7 +7,7 @@
 # besides the no-slip rows disk_x, disk_y. 8 coordinates, 5 rows: 3 speeds, the angle rates.
 # The lean theta is from the vertical (A turns about e_z, B leans about A.x). The rows' solve is
 # singular where the bowl's curvature along the rolling direction equals the rim's, 2 k r = 1 at the
-# bottom (here 2 k r = 0.5). models/scenes/rolling_disk_bowl.yaml releases it at the bottom.
+# bottom (here 2 k r = 0.5). tests/run/fixtures/rolling_disk_bowl_scene.yaml releases it at the bottom.
 name: rolling_disk_bowl
 coordinates: [X, Y, Z, psi, theta, phi, xc, yc]
 parameters: {m: 1.0, r: 0.5, g: 9.81, k: 0.5}

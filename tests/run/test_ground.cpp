@@ -250,7 +250,7 @@ TEST_CASE("the curved-ground rows (contact coordinates) on a plane give the clos
 TEST_CASE("rolling_disk_bowl: T + V conserved and the contact rows held along a trajectory", "[ground]") {
   const auto B = tape_at(source_path(kBowl));
   Scene sc;
-  const Problem pb = bound_scene("models/scenes/rolling_disk_bowl.yaml", B, &sc);
+  const Problem pb = bound_scene("tests/run/fixtures/rolling_disk_bowl_scene.yaml", B, &sc);
   Trajectory<double> tr;
   const RunStats st = integrate(pb, RunSettings::from(sc), tr);
   REQUIRE(tr.t.size() == pb.times.size());
