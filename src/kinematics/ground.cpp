@@ -209,23 +209,7 @@ bool add_ground_wheel_rows(Context& ctx, const WheelSpec& w, int body, const Vec
     rc.contact.value = P;
     t = scale(axn, 1 / sqrt(axn2));
   }
-  auto direction = [&](const Vec3& v) {
-    VectorField f;
-    f.value = v;
-    f.loc = w.axle_loc;
-    return f;
-  };
-  if (w.no_slip == WheelSpec::NoSlip::full && w.rows == WheelSpec::Rows::ground) {
-    rc.directions = {direction({1, 0, 0}), direction({0, 1, 0})};
-    rc.names = {w.name + "_x", w.name + "_y"};
-  } else {
-    if (w.no_slip == WheelSpec::NoSlip::full) {
-      rc.directions.push_back(direction(t));
-      rc.names.push_back(w.name + "_roll");
-    }
-    rc.directions.push_back(direction(cross(n, t)));
-    rc.names.push_back(w.name + "_slip");
-  }
+  set_no_slip_directions(rc, w, t, cross(n, t));
   s.rolling.push_back(rc);
   for (auto& r : rows) s.holonomic_constraints.push_back(std::move(r));
   return true;

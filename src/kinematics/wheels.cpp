@@ -66,6 +66,27 @@ std::optional<ex> square_root_of_square(const ex& e) {
 
 }  // namespace
 
+void set_no_slip_directions(RollingConstraint& rc, const WheelSpec& w, const Vec3& rolling,
+                            const Vec3& lateral) {
+  auto direction = [&](const Vec3& v) {
+    VectorField f;
+    f.value = v;
+    f.loc = w.axle_loc;
+    return f;
+  };
+  if (w.no_slip == WheelSpec::NoSlip::full && w.rows == WheelSpec::Rows::ground) {
+    rc.directions = {direction({1, 0, 0}), direction({0, 1, 0})};
+    rc.names = {w.name + "_x", w.name + "_y"};
+    return;
+  }
+  if (w.no_slip == WheelSpec::NoSlip::full) {
+    rc.directions.push_back(direction(rolling));
+    rc.names.push_back(w.name + "_roll");
+  }
+  rc.directions.push_back(direction(lateral));
+  rc.names.push_back(w.name + "_slip");
+}
+
 bool add_wheel_rows(Context& ctx) {
   ModelSpec& s = ctx.s;
   bool ok = true;
@@ -147,25 +168,7 @@ bool add_wheel_rows(Context& ctx) {
     rc.body = body;
     rc.contact.value = C;
     rc.contact.loc = w.centre_loc;
-    auto direction = [&](const Vec3& v) {
-      VectorField f;
-      f.value = v;
-      f.loc = w.axle_loc;
-      return f;
-    };
-    if (w.no_slip == WheelSpec::NoSlip::full && w.rows == WheelSpec::Rows::ground) {
-      rc.directions.push_back(direction({1, 0, 0}));
-      rc.names.push_back(w.name + "_x");
-      rc.directions.push_back(direction({0, 1, 0}));
-      rc.names.push_back(w.name + "_y");
-    } else {
-      if (w.no_slip == WheelSpec::NoSlip::full) {
-        rc.directions.push_back(direction(tangent));
-        rc.names.push_back(w.name + "_roll");
-      }
-      rc.directions.push_back(direction(lateral));
-      rc.names.push_back(w.name + "_slip");
-    }
+    set_no_slip_directions(rc, w, tangent, lateral);
     s.rolling.push_back(rc);
 
     // the height row, unless the coordinates already keep C on the ground or an earlier row says it

@@ -8,6 +8,7 @@
 #include <map>
 #include <sstream>
 
+#include "run/evaluator.hpp"
 #include "run/session.hpp"
 
 namespace maggi::run::test {
@@ -48,6 +49,21 @@ std::shared_ptr<const CompiledModel> emitted_model(const std::string& model_rela
   REQUIRE(model);
   memo[key] = model;
   return model;
+}
+
+std::shared_ptr<const CompiledModel> tape_model_at(const std::string& path) {
+  std::string diagnostics;
+  auto sources = memoized_model(path, maggi::HeaderOptions{}, default_cache_dir(), &diagnostics);
+  INFO(path << ": " << diagnostics);
+  REQUIRE(sources);
+  std::string error;
+  auto tp = maggi::tape::parse_tape(sources->tape, &error);
+  INFO(error);
+  REQUIRE(tp);
+  auto m = interpreted_model(*tp, &error);
+  INFO(error);
+  REQUIRE(m);
+  return m;
 }
 
 std::shared_ptr<const CompiledModel> fixture_model(const std::string& fixture_file) {

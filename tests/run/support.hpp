@@ -19,6 +19,9 @@ std::shared_ptr<const CompiledModel> emitted_model(const std::string& model_rela
 std::shared_ptr<const CompiledModel> emitted_model(const std::string& model_relative,
                                                    const maggi::HeaderOptions& options);
 
+// A model file (any path) through the pipeline's memo onto the tape evaluator: no compile.
+std::shared_ptr<const CompiledModel> tape_model_at(const std::string& path);
+
 // A hand-written header of tests/run/fixtures, compiled once per process and cached.
 std::shared_ptr<const CompiledModel> fixture_model(const std::string& fixture_file);
 

@@ -15,22 +15,6 @@ using namespace maggi::run::test;
 
 namespace {
 
-std::shared_ptr<const CompiledModel> tape_model(const std::string& relative) {
-  std::string diagnostics;
-  auto sources =
-      memoized_model(source_path(relative), maggi::HeaderOptions{}, default_cache_dir(), &diagnostics);
-  INFO(relative << ": " << diagnostics);
-  REQUIRE(sources);
-  std::string error;
-  auto tp = maggi::tape::parse_tape(sources->tape, &error);
-  INFO(error);
-  REQUIRE(tp);
-  auto m = interpreted_model(*tp, &error);
-  INFO(error);
-  REQUIRE(m);
-  return m;
-}
-
 struct Pair {
   const char* hand;
   const char* frames;
@@ -47,7 +31,7 @@ TEST_CASE("models written with frames give the hand-written models' rhs", "[fram
   std::uniform_real_distribution<double> u(-1, 1), scale(0.5, 1.5);
   for (const Pair& p : pairs) {
     INFO(p.hand << " vs " << p.frames);
-    auto A = tape_model(p.hand), B = tape_model(p.frames);
+    auto A = tape_model_at(source_path(p.hand)), B = tape_model_at(source_path(p.frames));
     REQUIRE(A->state_names == B->state_names);
     REQUIRE(A->parameter_names == B->parameter_names);
     REQUIRE(A->input_names == B->input_names);
@@ -86,7 +70,7 @@ TEST_CASE("models written with frames give the hand-written models' rhs", "[fram
 TEST_CASE("the vehicle and the disk written with frames conserve T + V without inputs", "[frames]") {
   for (const char* model : {"models/vehicle_frames.yaml", "models/rolling_disk_frames.yaml"}) {
     INFO(model);
-    auto M = tape_model(model);
+    auto M = tape_model_at(source_path(model));
     REQUIRE(M->f64.kinetic_energy);
     REQUIRE(M->f64.potential_energy);
     std::mt19937 gen(16);

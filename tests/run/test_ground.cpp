@@ -34,20 +34,6 @@ constexpr const char* kIncline = "models/rolling_disk_incline.yaml";
 constexpr const char* kHand = "tests/run/fixtures/rolling_disk_incline_hand.yaml";
 constexpr const char* kBowl = "models/rolling_disk_bowl.yaml";
 
-std::shared_ptr<const CompiledModel> tape_at(const std::string& path) {
-  std::string diagnostics;
-  auto sources = memoized_model(path, maggi::HeaderOptions{}, default_cache_dir(), &diagnostics);
-  INFO(path << ": " << diagnostics);
-  REQUIRE(sources);
-  std::string error;
-  auto tp = maggi::tape::parse_tape(sources->tape, &error);
-  INFO(error);
-  REQUIRE(tp);
-  auto m = interpreted_model(*tp, &error);
-  INFO(error);
-  REQUIRE(m);
-  return m;
-}
 
 std::string text_of(const std::string& relative) {
   std::ifstream in(source_path(relative));
@@ -96,7 +82,7 @@ std::vector<double> rhs_of(const CompiledModel& m, const std::vector<double>& x,
 
 TEST_CASE("a disk on an incline written with ground: {height} gives the hand-rotated incline's rhs",
           "[ground]") {
-  const auto hand = tape_at(source_path(kHand));
+  const auto hand = tape_model_at(source_path(kHand));
   const std::pair<const char*, std::string> models[] = {
       {"rows: ground", source_path(kIncline)},
       {"rows: wheel", variant("ground_incline_rows_wheel",
@@ -104,7 +90,7 @@ TEST_CASE("a disk on an incline written with ground: {height} gives the hand-rot
                                {"name: rolling_disk_incline", "name: rolling_disk_incline_rows_wheel"}})}};
   for (const auto& [what, path] : models) {
     INFO(what);
-    const auto M = tape_at(path);
+    const auto M = tape_model_at(path);
     REQUIRE(M->state_names == hand->state_names);
     REQUIRE(M->parameter_names == hand->parameter_names);
     REQUIRE(M->n_constraints == hand->n_constraints);
@@ -142,7 +128,7 @@ TEST_CASE("a disk on an incline written with ground: {height} gives the hand-rot
 }
 
 TEST_CASE("the disk on the incline conserves T + V with gravity along the slope", "[ground]") {
-  const auto M = tape_at(source_path(kIncline));
+  const auto M = tape_model_at(source_path(kIncline));
   const std::vector<double>& par = M->default_parameters;
   const double beta = parameter(*M, "beta"), r = parameter(*M, "r");
   std::vector<double> in(std::size_t(M->n_inputs), 0.0);
@@ -181,8 +167,8 @@ TEST_CASE("the disk on the incline conserves T + V with gravity along the slope"
 
 TEST_CASE("the curved-ground rows (contact coordinates) on a plane give the closed form's motion",
           "[ground]") {
-  const auto closed = tape_at(source_path(kIncline));
-  const auto general = tape_at(variant(
+  const auto closed = tape_model_at(source_path(kIncline));
+  const auto general = tape_model_at(variant(
       "ground_incline_contact_coordinates",
       {{"coordinates: [X, Y, Z, psi, theta, phi]", "coordinates: [X, Y, Z, psi, theta, phi, xc, yc]"},
        {"ground: {height: \"-tan(beta)*x\"}", "ground: {height: \"-tan(beta)*x\", contact: [xc, yc]}"},
@@ -248,7 +234,7 @@ TEST_CASE("the curved-ground rows (contact coordinates) on a plane give the clos
 }
 
 TEST_CASE("rolling_disk_bowl: T + V conserved and the contact rows held along a trajectory", "[ground]") {
-  const auto B = tape_at(source_path(kBowl));
+  const auto B = tape_model_at(source_path(kBowl));
   Scene sc;
   const Problem pb = bound_scene("tests/run/fixtures/rolling_disk_bowl_scene.yaml", B, &sc);
   Trajectory<double> tr;
@@ -298,7 +284,7 @@ TEST_CASE("the incline's rhs agrees with the Routh-Voss multiplier formulation a
           "[ground]") {
   for (const char* model : {kIncline}) {
     INFO(model);
-    const auto M = tape_at(source_path(model));
+    const auto M = tape_model_at(source_path(model));
     const maggi::test::RouthVoss rv(source_path(model));
     REQUIRE(2 * rv.n() - rv.m() == M->n_state);  // x = [q, w]
     REQUIRE(rv.m() == M->n_constraints);

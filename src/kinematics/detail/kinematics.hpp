@@ -103,6 +103,12 @@ JointMotion joint_motion(const Context& ctx, const JointSpec& j);
 bool resolve_points(Context& ctx);
 // wheels.cpp, closures.cpp: their rows appended to s.rolling and s.holonomic_constraints.
 bool add_wheel_rows(Context& ctx);
+// wheels.cpp: wheel w's no-slip directions and row names on rc, the same on every ground: the
+// ground's x and y (`rows: ground`, full no-slip), else `NAME_roll` along `rolling` (full no-slip
+// only) and `NAME_slip` along `lateral`.
+void set_no_slip_directions(RollingConstraint& rc, const WheelSpec& w, const Vec3& rolling,
+                            const Vec3& lateral);
+
 // ground.cpp: the rows of wheel w (on body `body`, centre G, axle a) on its `ground:` z = h(x, y).
 bool add_ground_wheel_rows(Context& ctx, const WheelSpec& w, int body, const Vec3& G, const Vec3& a);
 bool add_closure_rows(Context& ctx);
