@@ -125,18 +125,9 @@ bool read_scene_request(const YAML::Node& root, const std::string& path, SceneRe
 }
 
 std::optional<SceneRequest> load_scene_request(const std::string& path, Diagnostics& d) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    d.error({path, 0, 0}, "cannot open the scene file", "check the path");
-    return std::nullopt;
-  } catch (const YAML::ParserException& e) {
-    auto [msg, hint] = detail::yaml_error(e, "malformed YAML: ",
-                                          "a scene is a YAML mapping: key: value, nested maps indented consistently");
-    d.error({path, e.mark.line + 1, e.mark.column + 1}, msg, hint);
-    return std::nullopt;
-  }
+  const auto loaded = detail::load_scene_yaml(path, d);
+  if (!loaded) return std::nullopt;
+  YAML::Node root = *loaded;  // non-const: a missing key reads as undefined, not a zombie
   if (!root.IsMap()) {
     d.error({path, 1, 1}, "a scene must be a YAML mapping (model:, effects:, outputs:, ...)",
             "see models/scenes/diff_drive_flat.yaml");

@@ -76,18 +76,9 @@ class SceneReader {
       : path_(path), diags_(diags), purpose_(purpose) {}
 
   std::optional<Scene> read() {
-    YAML::Node root;
-    try {
-      root = YAML::LoadFile(path_);
-    } catch (const YAML::BadFile&) {
-      error({path_, 0, 0}, "cannot open the scene file", "check the path");
-      return std::nullopt;
-    } catch (const YAML::ParserException& e) {
-      auto [msg, hint] = maggi::detail::yaml_error(
-          e, "malformed YAML: ", "a scene is a YAML mapping: key: value, nested maps indented consistently");
-      error({path_, e.mark.line + 1, e.mark.column + 1}, msg, hint);
-      return std::nullopt;
-    }
+    const auto loaded = maggi::detail::load_scene_yaml(path_, diags_);
+    if (!loaded) return std::nullopt;
+    YAML::Node root = *loaded;  // non-const: a missing key reads as undefined, not a zombie
     Scene sc;
     sc.path = path_;
     sc.purpose = purpose_;

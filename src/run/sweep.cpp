@@ -37,17 +37,9 @@ class SweepReader {
   SweepReader(const std::string& path, Diagnostics& diags) : path_(path), diags_(diags) {}
 
   std::optional<SweepStudy> read() {
-    YAML::Node root;
-    try {
-      root = YAML::LoadFile(path_);
-    } catch (const YAML::BadFile&) {
-      error({path_, 0, 0}, "cannot open the scene file", "check the path");
-      return std::nullopt;
-    } catch (const YAML::ParserException& e) {
-      error({path_, e.mark.line + 1, e.mark.column + 1}, "malformed YAML: " + e.msg,
-            "a scene is a YAML mapping: key: value, nested maps indented consistently");
-      return std::nullopt;
-    }
+    const auto loaded = maggi::detail::load_scene_yaml(path_, diags_);
+    if (!loaded) return std::nullopt;
+    YAML::Node root = *loaded;  // non-const: a missing key reads as undefined, not a zombie
     SweepStudy spec;
     YAML::Node sw = root.IsMap() ? root["sweep"] : YAML::Node();
     if (!sw) {

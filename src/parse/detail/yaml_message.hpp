@@ -1,6 +1,7 @@
 // A yaml-cpp node's location, and the text of a yaml-cpp parse error, for a diagnostic. yaml-cpp 0.7 reports nesting deeper than
 // its depth guard as "bad file", which sends a user looking for a missing or unreadable file.
 #pragma once
+#include <optional>
 #include <string>
 #include <utility>
 
@@ -27,6 +28,21 @@ inline SourceLoc yaml_loc(const std::string& path, const YAML::Node& n) {
   const YAML::Mark m = n.Mark();
   if (m.line < 0) return {path, 0, 0};
   return {path, m.line + 1, m.column + 1};
+}
+
+// A scene file's YAML, or nullopt with a located error: unreadable file, syntax, nesting depth.
+// One loader for every reader of scene files (scene, scene request, sweep), so they say the same.
+inline std::optional<YAML::Node> load_scene_yaml(const std::string& path, Diagnostics& d) {
+  try {
+    return YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    d.error({path, 0, 0}, "cannot open the scene file", "check the path");
+  } catch (const YAML::ParserException& e) {
+    auto [msg, hint] = yaml_error(
+        e, "malformed YAML: ", "a scene is a YAML mapping: key: value, nested maps indented consistently");
+    d.error({path, e.mark.line + 1, e.mark.column + 1}, msg, hint);
+  }
+  return std::nullopt;
 }
 
 }  // namespace maggi::detail
