@@ -42,7 +42,45 @@ function(maggi_generate_null_space out_var model)
     COMMENT "maggi-gen ${model} --formulation null_space")
   set(${out_var} ${${out_var}} ${header} PARENT_SCOPE)
 endfunction()
+# The same model with the jacobian on rhs's tape (--jacobian tape), into namespace STEM_tape (or
+# STEM_ns_tape with --formulation null_space): test_autodiff compares it with the header's own.
+function(maggi_generate_tape out_var model)
+  get_filename_component(stem ${model} NAME_WE)
+  set(ns ${stem}_tape)
+  if(ARGN)
+    set(ns ${stem}_ns_tape)
+  endif()
+  set(header ${MAGGI_GENERATED_DIR}/${ns}.hpp)
+  add_custom_command(OUTPUT ${header}
+    COMMAND maggi-gen ${PROJECT_SOURCE_DIR}/models/${model} -o ${header} --quiet --jacobian tape --namespace ${ns} ${ARGN}
+    DEPENDS maggi-gen ${PROJECT_SOURCE_DIR}/models/${model}
+    COMMENT "maggi-gen ${model} --jacobian tape ${ARGN}")
+  set(${out_var} ${${out_var}} ${header} PARENT_SCOPE)
+endfunction()
 set(headers)
+# every formulation (maggi with diagonal and full Mbar, hadamard, null space), a structured
+# elimination (fourbar), sqrt and powers (chaplygin ball), inputs and none
+foreach(model sled.yaml sled_dependent.yaml vehicle.yaml vehicle_dependent.yaml fourbar_cartesian.yaml chaplygin_ball.yaml
+              rolling_disk.yaml double_pendulum.yaml turntable_ball.yaml)
+  maggi_generate_tape(headers ${model})
+endforeach()
+foreach(model sled.yaml rolling_disk.yaml double_pendulum.yaml)
+  maggi_generate_tape(headers ${model} --formulation null_space)
+endforeach()
+# Every elementary function on the tape (tests/generated/models/elementary_functions.yaml), AD of
+# rhs's code (namespace elementary_functions) and of its tape (elementary_functions_tape).
+set(elementary ${PROJECT_SOURCE_DIR}/tests/generated/models/elementary_functions.yaml)
+foreach(kind ad tape)
+  set(ns elementary_functions)
+  if(kind STREQUAL "tape")
+    set(ns elementary_functions_tape)
+  endif()
+  add_custom_command(OUTPUT ${MAGGI_GENERATED_DIR}/${ns}.hpp
+    COMMAND maggi-gen ${elementary} -o ${MAGGI_GENERATED_DIR}/${ns}.hpp --quiet --jacobian ${kind} --namespace ${ns}
+    DEPENDS maggi-gen ${elementary}
+    COMMENT "maggi-gen elementary_functions.yaml --jacobian ${kind}")
+  list(APPEND headers ${MAGGI_GENERATED_DIR}/${ns}.hpp)
+endforeach()
 foreach(model sled.yaml sled_dependent.yaml ntrailer/ntrailer_N4.yaml cartesian_pendulum.yaml double_pendulum.yaml
               turntable_ball.yaml rolling_disk.yaml diff_drive.yaml)
   maggi_generate_null_space(headers ${model})

@@ -1,9 +1,11 @@
 // Jacobian accuracy and time per call, side by side in one process: the header's symbolic jacobian
 // (SYM_NS, `maggi-gen --jacobian symbolic`; absent when the model is too large for one), its
-// forward-mode AD jacobian (AD_NS, `--jacobian ad`) and central differences of rhs (as the runtime's
-// shim computes them for a header without a jacobian). Reference: the AD jacobian in long double
+// forward-mode AD jacobian (AD_NS, `--jacobian ad`), forward-mode AD on rhs's tape (TAPE_NS,
+// `--jacobian tape`) and central differences of rhs (as the runtime's shim computes them for a
+// header without a jacobian). Reference: the AD jacobian in long double
 // (exact derivatives, rounded at 1e-19 relative), to which every double result is compared.
-//   g++ -O2 -std=c++20 -include AD.hpp [-include SYM.hpp -DSYM_NS=...] -DAD_NS=... jacobian_bench.cpp
+//   g++ -O2 -std=c++20 -include AD.hpp [-include SYM.hpp -DSYM_NS=...] [-include TAPE.hpp -DTAPE_NS=...]
+//       -DAD_NS=... jacobian_bench.cpp
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -77,7 +79,7 @@ int main() {
   if constexpr (ad::n_inputs > 0) u = ad::inputs_from_array(ua.data());
   const auto pl = ad::cast_parameters<long double>(p);
   const auto ul = ad::cast_inputs<long double>(u);
-  double err_ad = 0, err_cd = 0, err_sym = -1;
+  double err_ad = 0, err_cd = 0, err_sym = -1, err_tape = -1;
   // accuracy: worst over 10 random states
   for (int trial = 0; trial < 10; ++trial) {
     std::vector<double> x(n), J(n * n);
@@ -93,6 +95,11 @@ int main() {
                              SYM_NS::inputs_from_array(ua.data()), J.data());
     err_sym = std::max(err_sym, rel_error(J, Jl));
 #endif
+#ifdef TAPE_NS
+    TAPE_NS::jacobian<double>(0.1, x.data(), TAPE_NS::parameters_from_array(ad::parameter_defaults.data()),
+                              TAPE_NS::inputs_from_array(ua.data()), J.data());
+    err_tape = std::max(err_tape, rel_error(J, Jl));
+#endif
   }
   std::vector<double> x(n), J(n * n);
   for (auto& v : x) v = state(rng);
@@ -105,11 +112,24 @@ int main() {
   const auto us = SYM_NS::inputs_from_array(ua.data());
   ms.push_back({[&](const double* xx, double* JJ) { SYM_NS::jacobian<double>(0.1, xx, ps, us, JJ); }});
 #endif
+  double t_sym = -1e-6, t_tape = -1e-6;
+#ifdef TAPE_NS
+  const auto pt = TAPE_NS::parameters_from_array(ad::parameter_defaults.data());
+  const auto ut = TAPE_NS::inputs_from_array(ua.data());
+  ms.push_back({[&](const double* xx, double* JJ) { TAPE_NS::jacobian<double>(0.1, xx, pt, ut, JJ); }});
+#endif
   time_methods(ms, x, J);
-  const double t_rhs = ms[0].best, t_ad = ms[1].best, t_cd = ms[2].best,
-               t_sym = ms.size() > 3 ? ms[3].best : -1e-6;
+  const double t_rhs = ms[0].best, t_ad = ms[1].best, t_cd = ms[2].best;
+  size_t next = 3;
+#ifdef SYM_NS
+  t_sym = ms[next++].best;
+#endif
+#ifdef TAPE_NS
+  t_tape = ms[next++].best;
+#endif
   // one line of key=value pairs for run.sh
   std::printf(
-      "n_state=%d rhs_us=%.4g sym_us=%.4g ad_us=%.4g cd_us=%.4g sym_err=%.3g ad_err=%.3g cd_err=%.3g\n", n,
-      t_rhs * 1e6, t_sym * 1e6, t_ad * 1e6, t_cd * 1e6, err_sym, err_ad, err_cd);
+      "n_state=%d rhs_us=%.4g sym_us=%.4g ad_us=%.4g tape_us=%.4g cd_us=%.4g sym_err=%.3g ad_err=%.3g "
+      "tape_err=%.3g cd_err=%.3g\n",
+      n, t_rhs * 1e6, t_sym * 1e6, t_ad * 1e6, t_tape * 1e6, t_cd * 1e6, err_sym, err_ad, err_tape, err_cd);
 }

@@ -1,6 +1,7 @@
 #include "driver/pipeline.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <sys/personality.h>
 #include <sys/resource.h>
 #include <unistd.h>
@@ -94,6 +95,25 @@ int emitted_reaction_ops(const KernelSet& ks, int split_at) {
   int shared = 0;
   for (size_t i = 0; i < r.base_body; ++i) shared += count_ops(r.body[i].rhs);
   return r.ops - shared;
+}
+
+// The summary's line on how the jacobian is formed, and why.
+std::string jacobian_line(const KernelSet& ks, const std::string& choice) {
+  if (ks.jacobian_symbolic) return fmt::format("  jacobian: symbolic, {} operations\n", ks.jacobian.ops);
+  std::vector<std::string> why;
+  if (ks.jacobian.ops > 0)
+    why.push_back(fmt::format("the symbolic one has {} operations, {:.1f}x rhs{}", ks.jacobian.ops,
+                              double(ks.jacobian.ops) / std::max(ks.rhs.ops, 1),
+                              choice == "auto" ? ", over the 4x of --jacobian auto" : ""));
+  else if (choice == "auto")
+    why.push_back("the model is too large for a symbolic one");
+  if (choice != "auto")
+    why.push_back("--jacobian " + choice);
+  else if (ks.jacobian_tape)
+    why.push_back(fmt::format("rhs has {} > {} operations: its tape is differentiated, not a second copy of its code",
+                              ks.rhs.ops, kTapeJacobianMinOps));
+  return fmt::format("  jacobian: forward-mode AD of rhs{} ({})\n", ks.jacobian_tape ? " on its tape" : "",
+                     fmt::format("{}", fmt::join(why, "; ")));
 }
 
 std::string singular_json(const MaggiSystem& sys) {
@@ -294,6 +314,7 @@ int run_pipeline(const Options& opt, std::ostream& out, Diagnostics& diags) {
   auto t2 = Clock::now();
   const JacobianChoice jc = opt.jacobian == "symbolic" ? JacobianChoice::symbolic
                             : opt.jacobian == "ad"     ? JacobianChoice::forward_ad
+                            : opt.jacobian == "tape"   ? JacobianChoice::tape_ad
                                                        : JacobianChoice::automatic;
   KernelSet ks = optimize(*sys, spec->specialization.outputs, jc);
   double t_opt = seconds_since(t2);
@@ -335,7 +356,7 @@ int run_pipeline(const Options& opt, std::ostream& out, Diagnostics& diags) {
         sys->name, sys->n, sys->m, t_parse, t_derive, t_opt, t_emit, total, ks.rhs.ops, ks.reactions.ops,
         ks.rhs.ops + emitted_reaction_ops(ks, opt.split_at) + ks.kinematics.ops + ks.kinetic_energy.ops +
             ks.constraint_residuals.ops + (ks.jacobian_symbolic ? ks.jacobian.ops : 0),
-        peak_rss_bytes(), sys->strategy, opt.scene, ks.jacobian_symbolic ? "symbolic" : "forward-mode AD",
+        peak_rss_bytes(), sys->strategy, opt.scene, jacobian_kind(ks),
         singular_json(*sys));
     files.emplace_back(opt.stats, json);
   }
@@ -354,12 +375,7 @@ int run_pipeline(const Options& opt, std::ostream& out, Diagnostics& diags) {
     if (!opt.quiet) {
       out << (ks.outputs.reactions ? fmt::format("  operations after CSE: rhs {}, reactions {}\n", ks.rhs.ops, ks.reactions.ops)
                                    : fmt::format("  operations after CSE: rhs {} (no reactions emitted)\n", ks.rhs.ops));
-      out << (ks.jacobian_symbolic ? fmt::format("  jacobian: symbolic, {} operations\n", ks.jacobian.ops)
-              : ks.jacobian.ops > 0
-                  ? fmt::format("  jacobian: forward-mode AD of rhs (the symbolic one has {} operations, {:.1f}x rhs{})\n",
-                                ks.jacobian.ops, double(ks.jacobian.ops) / std::max(ks.rhs.ops, 1),
-                                opt.jacobian == "ad" ? ", --jacobian ad" : ", over the 4x of --jacobian auto")
-                  : std::string("  jacobian: forward-mode AD of rhs (the model is too large for a symbolic one)\n"));
+      out << jacobian_line(ks, opt.jacobian);
       out << fmt::format("  time: parse {:.3f} s, derive {:.3f} s, optimize {:.3f} s, emit {:.3f} s\n", t_parse,
                          t_derive, t_opt, t_emit);
       out << (opt.output.empty() ? std::string("  no header written (give -o FILE.hpp)\n")

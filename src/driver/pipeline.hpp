@@ -30,7 +30,7 @@ struct Options {
   std::string formulation;
   std::string namespace_name;    // --namespace: emit into this namespace instead of the model's name
   std::string scene;             // --scene SCENE.yaml: specialize to its effects, fixed parameters, outputs
-  std::string jacobian = "auto";  // --jacobian auto|symbolic|ad (optimize.hpp, JacobianChoice)
+  std::string jacobian = "auto";  // --jacobian auto|symbolic|ad|tape (optimize.hpp, JacobianChoice)
 };
 
 enum ExitCode { kOk = 0, kModelError = 1, kUsageError = 2, kIoError = 3 };

@@ -17,6 +17,8 @@ inline constexpr const char* kVersion = "0.1.0";
 std::string emit_header(const ModelSpec& spec, const MaggiSystem& sys, const KernelSet& ks, int split_at = 1500);
 // The same kernels as a register tape for the runtime's evaluator (emit/tape.hpp): no compiler needed.
 tape::Tape emit_tape(const ModelSpec& spec, const MaggiSystem& sys, const KernelSet& ks);
+// Only rhs's program of that tape (the header's tape jacobian, --jacobian tape).
+tape::Program emit_rhs_program(const ModelSpec& spec, const MaggiSystem& sys, const KernelSet& ks);
 std::string emit_latex(const ModelSpec& spec, const MaggiSystem& sys, bool standalone_document);
 
 }  // namespace maggi

@@ -1,5 +1,7 @@
 #include <fmt/format.h>
 
+#include <cstdio>
+#include <functional>
 #include <regex>
 #include <sstream>
 #include <unordered_set>
@@ -23,8 +25,16 @@ constexpr size_t kPartSize = 500;
 
 // Tangent directions per dual-number evaluation of rhs in the AD Jacobians (bench/jacobian_bench).
 constexpr int kJacobianChunk = 8;
+// The tape jacobian takes all directions in one pass where its register file of dual numbers fits
+// in this many doubles (n-trailer N = 32: 37 directions x 1209 registers, 367 KB), else as few
+// equal passes as fit: its cost per step is mostly the dispatch, which one wide pass pays once
+// (bench/jacobian: N = 32 455 us in one pass, 809 in passes of 8; N = 16 86 vs 135 us).
+constexpr long kTapeRegisterDoubles = 48 * 1024;
 
 using SymSet = std::unordered_set<ex, std::hash<ex>, ex_is_equal>;
+
+// The C++ text of a kernel's output i, as a function's tail reads it (rhs_tail).
+using OutputText = std::function<std::string(size_t)>;
 
 void used_symbols(const ex& e, SymSet& seen, SymSet& out) {
   if (is_a<symbol>(e)) {
@@ -104,10 +114,12 @@ class HeaderWriter {
     if (!sys_.formulation_choice.empty())  // why this one (formulation: auto says what it chose and why)
       s += fmt::format("inline constexpr const char* formulation_choice = \"{}\";\n",
                        escaped(sys_.formulation_choice));
-    s += "// How jacobian and input_jacobian are formed: \"symbolic\" (straight-line derivatives) or\n"
-         "// \"forward-mode AD\" (rhs evaluated on detail_::Dual numbers).\n";
+    s += "// How jacobian and input_jacobian are formed: \"symbolic\" (straight-line derivatives),\n"
+         "// \"forward-mode AD\" (rhs evaluated on detail_::Dual numbers) or \"forward-mode AD on the rhs\n"
+         "// tape\" (rhs's kernel as a table, detail_::rhs_tape_, run on detail_::Dual numbers).\n";
     s += fmt::format("inline constexpr const char* jacobian_kind = \"{}\";\n", jacobian_kind(ks));
-    s += "inline constexpr const char* input_jacobian_kind = \"forward-mode AD\";\n";
+    s += fmt::format("inline constexpr const char* input_jacobian_kind = \"{}\";\n",
+                     ks.jacobian_symbolic ? "forward-mode AD" : jacobian_kind(ks));
     s += quoted_array("state_names", "n_state", state_names());
     std::vector<std::string> pn, in, rn;
     for (const auto& p : spec_.parameters) pn.push_back(p.name);
@@ -231,7 +243,7 @@ class HeaderWriter {
 
   // Fill Mbar and f from the kernel outputs at idx and solve Mbar wdot = f (Eq. 35b) by LDL^T:
   // after this, Mbar_ holds the factorization and wdot_ the accelerations.
-  std::string mass_and_force(const Kernel& kr, size_t& idx) const {
+  std::string mass_and_force(const Kernel& kr, size_t& idx, const OutputText& out) const {
     const int k = sys_.k;
     std::string t;
     if (k == 0) return t;
@@ -240,9 +252,9 @@ class HeaderWriter {
     for (int a = 0; a < k; ++a)
       for (int b = 0; b <= a; ++b) {
         if (a != b && !kr.outputs[idx].is_zero()) diagonal = false;
-        t += fmt::format("  Mbar_[{}][{}] = {};\n", a, b, cpp_.print(kr.outputs[idx++]));
+        t += fmt::format("  Mbar_[{}][{}] = {};\n", a, b, out(idx++));
       }
-    for (int a = 0; a < k; ++a) t += fmt::format("  wdot_[{}] = {};\n", a, cpp_.print(kr.outputs[idx++]));
+    for (int a = 0; a < k; ++a) t += fmt::format("  wdot_[{}] = {};\n", a, out(idx++));
     if (diagonal) {
       // The quasi-velocities decouple the inertia (Mbar diagonal by construction): divide.
       t += "  // Mbar is diagonal for these quasi-velocities: each speed has its own equation.\n";
@@ -262,15 +274,15 @@ class HeaderWriter {
 
   // Fill M, h, a, gamma from the kernel outputs at idx (see optimize.hpp) and solve for q'' (and
   // lambda_ when `reactions`): after this, qdd_ holds the accelerations.
-  std::string null_space_solve(const Kernel& kr, size_t& idx, bool reactions) const {
+  std::string null_space_solve(size_t& idx, bool reactions, const OutputText& out) const {
     const int n = sys_.n, m = sys_.m;
     std::string t = fmt::format("  Scalar M_[{0}][{0}];\n  Scalar h_[{0}];\n  Scalar qdd_[{0}];\n", n);
     for (int i = 0; i < n; ++i)
       for (int j = 0; j <= i; ++j) {
-        t += fmt::format("  M_[{}][{}] = {};\n", i, j, cpp_.print(kr.outputs[idx++]));
+        t += fmt::format("  M_[{}][{}] = {};\n", i, j, out(idx++));
         if (i != j) t += fmt::format("  M_[{}][{}] = M_[{}][{}];\n", j, i, i, j);
       }
-    for (int i = 0; i < n; ++i) t += fmt::format("  h_[{}] = {};\n", i, cpp_.print(kr.outputs[idx++]));
+    for (int i = 0; i < n; ++i) t += fmt::format("  h_[{}] = {};\n", i, out(idx++));
     if (m == 0) {
       t += "  // no constraints: M q'' = -h by LDL^T (Lagrange's equations)\n";
       for (int i = 0; i < n; ++i) t += fmt::format("  qdd_[{0}] = -h_[{0}];\n", i);
@@ -279,12 +291,38 @@ class HeaderWriter {
     }
     t += fmt::format("  Scalar a_[{0}][{1}];\n  Scalar g_[{0}];\n", m, n);
     for (int j = 0; j < m; ++j)
-      for (int i = 0; i < n; ++i) t += fmt::format("  a_[{}][{}] = {};\n", j, i, cpp_.print(kr.outputs[idx++]));
-    for (int j = 0; j < m; ++j) t += fmt::format("  g_[{}] = {};\n", j, cpp_.print(kr.outputs[idx++]));
+      for (int i = 0; i < n; ++i) t += fmt::format("  a_[{}][{}] = {};\n", j, i, out(idx++));
+    for (int j = 0; j < m; ++j) t += fmt::format("  g_[{}] = {};\n", j, out(idx++));
     t += "  // Maggi's equations (35b) on an orthonormal null-space basis of a, computed here (QR)\n";
     t += fmt::format("  detail_::null_space_solve(M_, h_, a_, g_, qdd_, {});\n",
                      reactions ? "lambda_" : "static_cast<Scalar*>(nullptr)");
     return t;
+  }
+
+  // What rhs does after its kernel: xdot from the outputs (optimize.hpp's layout), Mbar wdot = f
+  // (Eq. 35b) or the null-space solve. out(i) is the text of output i: the printed expression in rhs,
+  // a register in the tape's rhs_on_tape (so both solve alike).
+  std::string rhs_tail(const Kernel& kr, const OutputText& out) const {
+    const int n = sys_.n, k = sys_.k;
+    size_t idx = 0;
+    std::string t;
+    if (sys_.formulation == Formulation::null_space) {
+      t += "  // the coordinates' rates are the state's speeds\n";
+      for (int i = 0; i < n; ++i) t += fmt::format("  xdot_[{}] = {};\n", i, out(idx++));
+      t += null_space_solve(idx, false, out);
+      for (int i = 0; i < n; ++i) t += fmt::format("  xdot_[{}] = qdd_[{}];\n", n + i, i);
+      return t;
+    }
+    t += "  // q' = A w + A_{n+1} (Eq. 20)\n";
+    for (int i = 0; i < n; ++i) t += fmt::format("  xdot_[{}] = {};\n", i, out(idx++));
+    t += "  // Maggi's equations (35b): Mbar(q,t) wdot = f(q,w,t)\n";
+    t += mass_and_force(kr, idx, out);
+    for (int a = 0; a < k; ++a) t += fmt::format("  xdot_[{}] = wdot_[{}];\n", n + a, a);
+    return t;
+  }
+
+  OutputText printed(const Kernel& kr) const {
+    return [this, &kr](size_t i) { return cpp_.print(kr.outputs[i]); };
   }
 
   std::string functions(const KernelSet& ks) const {
@@ -293,15 +331,11 @@ class HeaderWriter {
   }
 
   std::string null_space_functions(const KernelSet& ks) const {
-    const int n = sys_.n, m = sys_.m;
+    const int m = sys_.m;
     std::string s;
     {
       begin(ks.rhs);
-      std::string tail = "  // the coordinates' rates are the state's speeds\n";
-      size_t idx = 0;
-      for (int i = 0; i < n; ++i) tail += fmt::format("  xdot_[{}] = {};\n", i, cpp_.print(ks.rhs.outputs[idx++]));
-      tail += null_space_solve(ks.rhs, idx, false);
-      for (int i = 0; i < n; ++i) tail += fmt::format("  xdot_[{}] = qdd_[{}];\n", n + i, i);
+      const std::string tail = rhs_tail(ks.rhs, printed(ks.rhs));
       s += function(ks.rhs, "rhs",
                     "// xdot = [q', q'']: M q'' + h = a^T lambda with a q'' = gamma, projected on a numeric null-space\n"
                     "// basis of a (Maggi's equations (35b) in an orthonormal basis of the admissible velocities).\n",
@@ -310,7 +344,7 @@ class HeaderWriter {
     if (ks.outputs.reactions) {
       begin(ks.reactions, &ks.rhs);
       size_t idx = 0;
-      std::string tail = m > 0 ? null_space_solve(ks.reactions, idx, true) : std::string();
+      std::string tail = m > 0 ? null_space_solve(idx, true, printed(ks.reactions)) : std::string();
       s += function(ks.reactions, "reactions",
                     "// The constraint reactions lambda_k (Eq. 50), with Q^(r)_i = sum_k lambda_k a^k_i (Eq. 16), from\n"
                     "// the range part of E - Q at the accelerations of rhs.\n",
@@ -371,16 +405,11 @@ class HeaderWriter {
   }
 
   std::string maggi_functions(const KernelSet& ks) const {
-    const int n = sys_.n, m = sys_.m, k = sys_.k;
+    const int m = sys_.m, k = sys_.k;
     std::string s;
     {
       begin(ks.rhs);
-      std::string tail = "  // q' = A w + A_{n+1} (Eq. 20)\n";
-      size_t idx = 0;
-      for (int i = 0; i < n; ++i) tail += fmt::format("  xdot_[{}] = {};\n", i, cpp_.print(ks.rhs.outputs[idx++]));
-      tail += "  // Maggi's equations (35b): Mbar(q,t) wdot = f(q,w,t)\n";
-      tail += mass_and_force(ks.rhs, idx);
-      for (int a = 0; a < k; ++a) tail += fmt::format("  xdot_[{}] = wdot_[{}];\n", n + a, a);
+      const std::string tail = rhs_tail(ks.rhs, printed(ks.rhs));
       s += function(ks.rhs, "rhs", "// xdot = [q', wdot]: the kinematics (20) and Maggi's equations (35b).\n",
                     "Scalar* xdot_", tail);
     }
@@ -389,7 +418,7 @@ class HeaderWriter {
       std::string tail;
       size_t idx = 0;
       if (m > 0) {
-        tail += mass_and_force(ks.reactions, idx);
+        tail += mass_and_force(ks.reactions, idx, printed(ks.reactions));
         tail += "  // lambda_k = I_k - Theta_k, k = 1..m (Eq. 50), at the accelerations of (35b)\n";
         size_t l0 = idx, lw = idx + m;
         for (int j = 0; j < m; ++j) {
@@ -407,11 +436,172 @@ class HeaderWriter {
     return s;
   }
 
-  std::string jacobian_kind(const KernelSet& ks) const { return ks.jacobian_symbolic ? "symbolic" : "forward-mode AD"; }
+
+  // The tape interpreters (detail_::run_tape): one case per tape::Op, generated from the enum so
+  // that the table the emitter writes and the code that reads it cannot disagree. The first runs
+  // on any Scalar; the second, for detail_::Dual, does each step in place with the arithmetic of
+  // Dual's operators (combine, chain): the same results, without a call and a copy per step.
+  static std::string tape_interpreter() {
+    using tape::Op;
+    std::string cases, loads, dual;
+    for (int o = 0; o <= int(Op::log); ++o) {
+      // any Scalar: r[s.r] = e. Dual: v, then the tangent r.d = sa a.d (+ sb b.d when sb is set)
+      std::string e, v, sa, sb;
+      switch (Op(o)) {
+        case Op::x: e = "x[s.a]"; break;
+        case Op::p: e = "p[s.a]"; break;
+        case Op::u: e = "u[s.a]"; break;
+        case Op::t: e = "t"; break;
+        case Op::constant: e = "Scalar(c[s.a])"; break;
+        case Op::add: e = "r[s.a] + r[s.b]", v = "a.v + b.v", sa = "T(1)", sb = "T(1)"; break;
+        case Op::sub: e = "r[s.a] - r[s.b]", v = "a.v - b.v", sa = "T(1)", sb = "T(-1)"; break;
+        case Op::mul: e = "r[s.a] * r[s.b]", v = "a.v * b.v", sa = "b.v", sb = "a.v"; break;
+        case Op::div: e = "r[s.a] / r[s.b]", v = "a.v / b.v", sa = "T(1) / b.v", sb = "-v / b.v"; break;
+        case Op::neg: e = "-r[s.a]", v = "-a.v", sa = "T(-1)"; break;
+        case Op::powi: e = "pow(r[s.a], s.b)", v = "pow(a.v, s.b)", sa = "T(s.b) * pow(a.v, s.b - 1)"; break;
+        case Op::pow: e = "pow(r[s.a], r[s.b])", v = "pow(a.v, b.v)", sa = "b.v * pow(a.v, b.v - T(1))"; break;
+        case Op::sqrt: e = "sqrt(r[s.a])", v = "sqrt(a.v)", sa = "T(1) / (T(2) * v)"; break;
+        case Op::sin: e = "sin(r[s.a])", v = "sin(a.v)", sa = "cos(a.v)"; break;
+        case Op::cos: e = "cos(r[s.a])", v = "cos(a.v)", sa = "-sin(a.v)"; break;
+        case Op::tan: e = "tan(r[s.a])", v = "tan(a.v)", sa = "T(1) + v * v"; break;
+        case Op::exp: e = "exp(r[s.a])", v = "exp(a.v)", sa = "v"; break;
+        case Op::log: e = "log(r[s.a])", v = "log(a.v)", sa = "T(1) / a.v"; break;
+      }
+      cases += fmt::format("      case {}: r[s.r] = {}; break;\n", o, e);
+      if (v.empty()) {
+        loads += fmt::format("      case {}: r[s.r] = {}; continue;\n", o, Op(o) == Op::constant ? "D(T(c[s.a]))" : e);
+        continue;
+      }
+      std::string body = fmt::format("        const T v = {};\n", v);
+      if (Op(o) == Op::pow) {  // as Dual's pow: a constant exponent (b.d = 0, the kernels' case) is a chain
+        body += "        bool constant_exponent = true;\n"
+                "        for (int j = 0; j < C; ++j) constant_exponent = constant_exponent && b.d[j] == T(0);\n"
+                "        if (constant_exponent)\n"
+                "          tangent_scale<T, C>(r[s.r].d, " + sa + ", a.d);\n"
+                "        else\n"
+                "          tangent_lincomb<T, C>(r[s.r].d, " + sa + ", a.d, v * log(a.v), b.d);\n";
+      } else if (!sb.empty()) {
+        body += fmt::format("        tangent_lincomb<T, C>(r[s.r].d, {}, a.d, {}, b.d);\n", sa, sb);
+      } else {
+        body += fmt::format("        tangent_scale<T, C>(r[s.r].d, {}, a.d);\n", sa);
+      }
+      dual += fmt::format("      case {}: {{\n{}{}        r[s.r].v = v;\n        break;\n      }}\n", o,
+                          sb.empty() && Op(o) != Op::pow ? "" : "        const D& b = r[s.b];\n", body);
+    }
+    const std::string usings =
+        "  using std::cos;\n  using std::exp;\n  using std::log;\n  using std::pow;\n  using std::sin;\n"
+        "  using std::sqrt;\n  using std::tan;\n";
+    return "// A straight-line kernel as data: step i writes register r[code[i].r] from x, p, u, t, a\n"
+           "// constant c[a] or registers written before it (op codes: maggi-gen's emit/tape.hpp). The\n"
+           "// tape jacobian runs rhs's tape on dual numbers: g++ compiles this loop once, not rhs's code again.\n"
+           "struct TapeStep {\n  unsigned char op;\n  int r, a, b;\n};\n"
+           "template <class Scalar>\n"
+           "void run_tape(const TapeStep* code, int size, const long double* c, [[maybe_unused]] Scalar t,\n"
+           "              const Scalar* x, const Scalar* p, const Scalar* u, Scalar* r) {\n" +
+           usings + "  for (int i = 0; i < size; ++i) {\n    const TapeStep& s = code[i];\n    switch (s.op) {\n" +
+           cases + "    }\n  }\n}\n" +
+           "// The same on dual numbers, in place, with the arithmetic of Dual's operators (the same results\n"
+           "// to the last bit). r[s.r] may be a or b (registers are reused): v and the tangent coefficients\n"
+           "// are taken first, and each tangent entry is read before it is written.\n"
+           "template <class T, int C>\n"
+           "void run_tape(const TapeStep* code, int size, const long double* c, [[maybe_unused]] Dual<T, C> t,\n"
+           "              const Dual<T, C>* x, const Dual<T, C>* p, const Dual<T, C>* u, Dual<T, C>* r) {\n"
+           "  using D = Dual<T, C>;\n" +
+           usings +
+           "  for (int i = 0; i < size; ++i) {\n    const TapeStep& s = code[i];\n    switch (s.op) {\n" + loads +
+           "      default: break;\n    }\n    const D& a = r[s.a];\n    switch (s.op) {\n" + dual +
+           "      default: break;\n    }\n  }\n}\n";
+  }
+
+  // rhs's tape as tables and rhs_on_tape, the same function as rhs (its tail is rhs's, reading
+  // registers), then jacobian and input_jacobian by forward mode through it.
+  std::string tape_jacobian(const KernelSet& ks) const {
+    const tape::Program& pr = *rhs_tape_;
+    const tape::Slots slots = tape::allocate_slots(pr);
+    const int ns = sys_.n + sys_.k, nu = int(spec_.inputs.size());
+    std::string steps, consts;
+    for (size_t i = 0; i < pr.code.size(); ++i) {
+      const tape::Instr& in = pr.code[i];
+      int a = in.a, b = in.b;
+      const bool binary = in.op == tape::Op::add || in.op == tape::Op::sub || in.op == tape::Op::mul ||
+                          in.op == tape::Op::div || in.op == tape::Op::pow;
+      if (in.op > tape::Op::constant) a = slots.slot[size_t(in.a)];
+      if (binary) b = slots.slot[size_t(in.b)];
+      steps += fmt::format("{{{},{},{},{}}},{}", int(in.op), slots.slot[i], a, b, i % 8 == 7 ? "\n" : "");
+    }
+    for (size_t i = 0; i < pr.constants.size(); ++i) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%LaL", pr.constants[i]);
+      consts += std::string(buf) + (i % 8 == 7 ? ",\n" : ",");
+    }
+    std::string s = "namespace detail_ {\n" + tape_interpreter();
+    s += fmt::format("// rhs's kernel as a tape: {} steps ({} operations) in {} registers.\n", pr.code.size(), pr.ops,
+                     slots.count);
+    s += fmt::format("inline constexpr TapeStep rhs_tape_[{}] = {{\n{}}};\n", pr.code.size(), steps);
+    s += fmt::format("inline constexpr long double rhs_tape_constants_[{}] = {{{}}};\n",
+                     std::max<size_t>(pr.constants.size(), 1), pr.constants.empty() ? std::string("0") : consts);
+    const OutputText reg = [&](size_t i) { return fmt::format("r_[{}]", slots.slot[size_t(pr.outputs[i])]); };
+    std::string tail = rhs_tail(ks.rhs, reg);
+    s += "// rhs evaluated on its tape (parameters and inputs as arrays in parameter_names / input_names order).\n";
+    s += "template <class Scalar>\n"
+         "void rhs_on_tape(Scalar t, const Scalar* x_, const Scalar* pa_, const Scalar* ua_, Scalar* xdot_) {\n";
+    s += fmt::format("  Scalar r_[{}];\n", std::max(slots.count, 1));
+    s += fmt::format("  run_tape(rhs_tape_, {}, rhs_tape_constants_, t, x_, pa_, ua_, r_);\n", pr.code.size());
+    s += tail + "}\n}  // namespace detail_\n\n";
+
+    const auto duals = [&](const char* name, const char* strct, const std::vector<std::string>& names) {
+      if (names.empty()) return fmt::format("  const D_* {} = nullptr;\n", name);
+      std::vector<std::string> v;
+      for (const auto& x : names) v.push_back(fmt::format("D_({}.{})", strct, x));
+      return fmt::format("  const D_ {}[{}] = {{{}}};\n", name, names.size(), join(v, ", "));
+    };
+    std::vector<std::string> pn, un;
+    for (const auto& p : spec_.parameters) pn.push_back(p.name);
+    for (const auto& u : spec_.inputs) un.push_back(u.name);
+    const int width = tape_width(ns, slots.count), input_width = std::max(1, std::min(nu, width));
+    const auto dual = [&](int w) {
+      return fmt::format("  using D_ = detail_::Dual<Scalar, {}>;\n", w) + duals("pd_", "p_", pn);
+    };
+    s += function(Kernel{}, "jacobian",
+                  fmt::format("// d(xdot)/dx, row-major (n_state x n_state), by forward-mode automatic differentiation of\n"
+                              "// rhs on its tape ({} directions per pass; jacobian_kind says which): exact to rounding, and\n"
+                              "// no second copy of rhs's code for the compiler.\n",
+                              width),
+                  "Scalar* J_",
+                  dual(width) + duals("ud_", "u_", un) +
+                      fmt::format("  detail_::forward_jacobian<{0}, {1}, {1}>(\n"
+                                  "      x_, [&](const D_* xd_, D_* fd_) {{ detail_::rhs_on_tape<D_>(D_(t), xd_, pd_, ud_, fd_); }}, J_);\n",
+                                  width, ns));
+    std::string ibody;
+    if (nu > 0) {
+      std::vector<std::string> ua;
+      for (const auto& u : un) ua.push_back("u_." + u);
+      ibody = dual(input_width) + fmt::format(
+                         "  D_ xd_[{0}];\n"
+                         "  for (int i = 0; i < {0}; ++i) xd_[i] = D_(x_[i]);\n"
+                         "  const Scalar ua_[{1}] = {{{2}}};\n"
+                         "  detail_::forward_jacobian<{3}, {1}, {0}>(\n"
+                         "      ua_, [&](const D_* ud_, D_* fd_) {{ detail_::rhs_on_tape<D_>(D_(t), xd_, pd_, ud_, fd_); }}, B_);\n",
+                         ns, nu, join(ua, ", "), input_width);
+    }
+    s += function(Kernel{}, "input_jacobian",
+                  "// d(xdot)/du, row-major (n_state x n_inputs), by forward-mode automatic differentiation of rhs\n"
+                  "// on its tape in the inputs (input_jacobian_kind).\n",
+                  "[[maybe_unused]] Scalar* B_", ibody);
+    return s;
+  }
 
   // C tangent directions per evaluation of rhs on dual numbers: all of them up to 8 (one pass), else
   // chunks of 8 (bench/jacobian: wider chunks do not pay on the n-trailers).
   static int chunk(int directions) { return std::max(1, std::min(directions, kJacobianChunk)); }
+
+  // Directions per pass of the tape jacobian: all of them where `registers` dual numbers of that
+  // width fit in kTapeRegisterDoubles, else the passes that fit, of equal width (at least 8).
+  static int tape_width(int directions, int registers) {
+    const long fit = std::max<long>(kJacobianChunk, kTapeRegisterDoubles / std::max(registers, 1) - 1);
+    const long passes = (directions + fit - 1) / std::max<long>(fit, 1);
+    return std::max(1, int((directions + passes - 1) / std::max<long>(passes, 1)));
+  }
 
   // d(xdot)/du by forward-mode AD of rhs in the inputs (they enter f linearly in most models, but
   // Mbar^{-1} and the null-space solve mix them, so no cheaper closed form is assumed).
@@ -439,6 +629,7 @@ class HeaderWriter {
 
   std::string jacobian(const KernelSet& ks) const {
     const int n = sys_.n, k = sys_.k, ns = n + k;
+    if (ks.jacobian_tape) return tape_jacobian(ks);
     if (!ks.jacobian_symbolic) {
       begin(Kernel{});
       std::string tail = fmt::format(
@@ -459,7 +650,7 @@ class HeaderWriter {
     const Kernel& kr = ks.jacobian;
     begin(kr);
     size_t idx = 0;
-    std::string tail = mass_and_force(kr, idx);
+    std::string tail = mass_and_force(kr, idx, printed(kr));
     tail += "  // d(q')/dx\n";
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < ns; ++j) tail += fmt::format("  J_[{}] = {};\n", i * ns + j, cpp_.print(kr.outputs[idx++]));
@@ -577,6 +768,9 @@ class HeaderWriter {
   size_t part_size_;  // temporaries per part function of a split kernel
   mutable std::unordered_map<ex, std::string, std::hash<ex>, ex_is_equal> split_names_;
   mutable const Kernel* shared_ = nullptr;  // the base whose part functions the current kernel calls
+
+ public:
+  const tape::Program* rhs_tape_ = nullptr;  // rhs's tape, for KernelSet::jacobian_tape
 };
 
 std::string names_or(const std::vector<std::string>& v, const char* none) {
@@ -626,6 +820,11 @@ std::string comment_lines(const std::string& text) {
 std::string emit_header(const ModelSpec& spec, const MaggiSystem& sys, const KernelSet& ks, int split_at) {
   const auto ops_or = [](bool built, const Kernel& k) { return built ? std::to_string(k.ops) : std::string("(not emitted)"); };
   HeaderWriter w(spec, sys, static_cast<size_t>(std::max(split_at, 1)));
+  tape::Program rhs_tape;
+  if (ks.jacobian_tape) {
+    rhs_tape = emit_rhs_program(spec, sys, ks);
+    w.rhs_tape_ = &rhs_tape;
+  }
   std::vector<std::string> singular;
   for (const auto& s : sys.singular) singular.push_back(fmt::format("{}: {}", s.what, s.where()));
   std::map<std::string, std::string> v = {
@@ -651,7 +850,8 @@ std::string emit_header(const ModelSpec& spec, const MaggiSystem& sys, const Ker
                           ops_or(ks.outputs.energy, ks.kinetic_energy),
                           ops_or(ks.outputs.residuals, ks.constraint_residuals),
                           ks.jacobian_symbolic ? std::to_string(ks.jacobian.ops)
-                                               : fmt::format("(forward-mode AD of rhs; symbolic would be {})",
+                                               : fmt::format("(forward-mode AD of rhs{}; symbolic would be {})",
+                                                             ks.jacobian_tape ? " on its tape" : "",
                                                              ks.jacobian.ops > 0 ? std::to_string(ks.jacobian.ops) + " ops"
                                                                                  : std::string("too large to form")))},
       {"SPECIALIZATION", specialization_lines(spec)},

@@ -175,6 +175,19 @@ bool off_diagonal_zero(const Kernel& k, int kk) {
   return true;
 }
 
+// The leaves a tape loads: (op << 24) | index for x (q, then the speeds), p, u and t.
+ExMap tape_leaves(const ModelSpec& spec, const MaggiSystem& sys) {
+  ExMap leaves;
+  const auto slot = [](tape::Op op, int i) { return std::int32_t((int(op) << 24) | i); };
+  for (int i = 0; i < sys.n; ++i) leaves[sys.q[i]] = slot(tape::Op::x, i);
+  for (int b = 0; b < sys.k; ++b) leaves[sys.w[b]] = slot(tape::Op::x, sys.n + b);
+  for (size_t i = 0; i < spec.parameters.size(); ++i)
+    leaves[spec.parameters[i].sym] = slot(tape::Op::p, int(i));
+  for (size_t i = 0; i < spec.inputs.size(); ++i) leaves[spec.inputs[i].sym] = slot(tape::Op::u, int(i));
+  leaves[sys.t] = slot(tape::Op::t, 0);
+  return leaves;
+}
+
 }  // namespace
 
 tape::Tape emit_tape(const ModelSpec& spec, const MaggiSystem& sys, const KernelSet& ks) {
@@ -197,15 +210,7 @@ tape::Tape emit_tape(const ModelSpec& spec, const MaggiSystem& sys, const Kernel
   for (const auto& p : sys.singular)
     tp.pivot_names.push_back(fmt::format("{} ({})", cpp.print(p.expression), p.what));
 
-  ExMap leaves;
-  const auto slot = [](tape::Op op, int i) { return std::int32_t((int(op) << 24) | i); };
-  for (int i = 0; i < sys.n; ++i) leaves[sys.q[i]] = slot(tape::Op::x, i);
-  for (int b = 0; b < sys.k; ++b) leaves[sys.w[b]] = slot(tape::Op::x, sys.n + b);
-  for (size_t i = 0; i < spec.parameters.size(); ++i)
-    leaves[spec.parameters[i].sym] = slot(tape::Op::p, int(i));
-  for (size_t i = 0; i < spec.inputs.size(); ++i) leaves[spec.inputs[i].sym] = slot(tape::Op::u, int(i));
-  leaves[sys.t] = slot(tape::Op::t, 0);
-
+  const ExMap leaves = tape_leaves(spec, sys);
   const bool maggi = sys.formulation != Formulation::null_space;
   tp.rhs = lower_kernel(ks.rhs, true, leaves);
   if (maggi && sys.k > 0) {
@@ -224,6 +229,10 @@ tape::Tape emit_tape(const ModelSpec& spec, const MaggiSystem& sys, const Kernel
   tp.constraint_matrix = lower_kernel(ks.constraint_matrix, true, leaves);
   tp.pivots = lower_kernel(ks.pivots, true, leaves);
   return tp;
+}
+
+tape::Program emit_rhs_program(const ModelSpec& spec, const MaggiSystem& sys, const KernelSet& ks) {
+  return lower_kernel(ks.rhs, true, tape_leaves(spec, sys));
 }
 
 }  // namespace maggi
@@ -267,6 +276,43 @@ std::string hexfloat(long double v) {
 }
 
 }  // namespace
+
+Slots allocate_slots(const Program& pr) {
+  const std::int32_t size = std::int32_t(pr.code.size());
+  // the last instruction that reads each register (outputs: past the end, so they survive the run)
+  std::vector<std::int32_t> last(pr.code.size(), -1);
+  const auto reads = [](Op op) { return op >= Op::add ? (op == Op::add || op == Op::sub || op == Op::mul ||
+                                                         op == Op::div || op == Op::pow ? 2 : 1)
+                                                      : 0; };
+  for (std::int32_t i = 0; i < size; ++i) {
+    const Instr& in = pr.code[std::size_t(i)];
+    const int k = reads(in.op);
+    if (k >= 1) last[std::size_t(in.a)] = i;
+    if (k == 2) last[std::size_t(in.b)] = i;
+  }
+  for (std::int32_t o : pr.outputs) last[std::size_t(o)] = size;
+  Slots s;
+  s.slot.assign(pr.code.size(), -1);
+  std::vector<std::int32_t> free;  // LIFO: a slot just freed is the one most likely still in cache
+  for (std::int32_t i = 0; i < size; ++i) {
+    const Instr& in = pr.code[std::size_t(i)];
+    const int k = reads(in.op);
+    // operands whose last reader is this instruction free their slots before it writes: the
+    // evaluator reads r[a], r[b] before it stores r[dst], so dst may be one of them
+    if (k >= 1 && last[std::size_t(in.a)] == i) free.push_back(s.slot[std::size_t(in.a)]);
+    if (k == 2 && in.b != in.a && last[std::size_t(in.b)] == i) free.push_back(s.slot[std::size_t(in.b)]);
+    std::int32_t r;
+    if (free.empty()) {
+      r = s.count++;
+    } else {
+      r = free.back();
+      free.pop_back();
+    }
+    s.slot[std::size_t(i)] = r;
+    if (last[std::size_t(i)] < 0) free.push_back(r);  // never read (an unused load): free again at once
+  }
+  return s;
+}
 
 std::string serialize(const Tape& tp) {
   std::string s = fmt::format("maggi-tape {}\nname {}\nformulation {}\nsizes {} {} {}\n", kTapeVersion,

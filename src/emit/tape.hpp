@@ -64,6 +64,15 @@ struct Tape {
   int n_state() const { return n + k; }
 };
 
+// The registers of a program packed for a fixed-size register file (the header's tape jacobian):
+// slot[i] is where instruction i's result lives; a slot is reused once its value has no reader
+// left, outputs stay live to the end. count slots in all (the most values live at once).
+struct Slots {
+  std::vector<std::int32_t> slot;
+  std::int32_t count = 0;
+};
+Slots allocate_slots(const Program& pr);
+
 // Text form: a first line "maggi-tape VERSION", then sections; parse_tape refuses anything else
 // (a damaged cache entry) with a reason in *error.
 inline constexpr int kTapeVersion = 1;

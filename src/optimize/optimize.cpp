@@ -69,7 +69,7 @@ KernelSet optimize(const MaggiSystem& s, const OutputSelection& outputs, Jacobia
   std::vector<ex> piv;
   for (const auto& p : s.singular) piv.push_back(p.expression);
   ks.pivots = build_kernel("pivots", piv, {});
-  if (s.jacobian_symbolic && choice != JacobianChoice::forward_ad) {
+  if (s.jacobian_symbolic && choice != JacobianChoice::forward_ad && choice != JacobianChoice::tape_ad) {
     const int ns = s.n + s.k;
     std::vector<ex> jac;
     append_mass_and_force(s, jac);
@@ -82,8 +82,11 @@ KernelSet optimize(const MaggiSystem& s, const OutputSelection& outputs, Jacobia
     }
     ks.jacobian = build_kernel("jacobian", jac, s.steps);
     ks.jacobian_symbolic = s.k > 0 && (choice == JacobianChoice::symbolic ||
-                                       ks.jacobian.ops <= kSymbolicJacobianMaxRatio * ks.rhs.ops);
+                                       (choice == JacobianChoice::automatic &&
+                                        ks.jacobian.ops <= kSymbolicJacobianMaxRatio * ks.rhs.ops));
   }
+  ks.jacobian_tape = !ks.jacobian_symbolic && (choice == JacobianChoice::tape_ad ||
+                                               (choice == JacobianChoice::automatic && ks.rhs.ops > kTapeJacobianMinOps));
   return ks;
 }
 

@@ -24,6 +24,9 @@ struct KernelSet {
   // Emit the symbolic jacobian kernel (true) or forward-mode AD of rhs (false); see
   // kSymbolicJacobianMaxRatio.
   bool jacobian_symbolic = false;
+  // The AD jacobian on rhs's tape (a table the header interprets on dual numbers) instead of rhs's
+  // own code instantiated on them; see kTapeJacobianMinOps. Never with jacobian_symbolic.
+  bool jacobian_tape = false;
   OutputSelection outputs;  // which of reactions, kinetic_energy + potential_energy, constraint_residuals +
                             // position_residuals were built
 };
@@ -34,9 +37,22 @@ struct KernelSet {
 // not faster enough to pay for it.
 inline constexpr double kSymbolicJacobianMaxRatio = 4.0;
 
-// --jacobian: the rule above (automatic), or the symbolic one wherever the derivation formed it,
-// or always forward-mode AD (for benchmarks and for users who want the smallest header).
-enum class JacobianChoice { automatic, symbolic, forward_ad };
+// Where the AD jacobian is not the symbolic one, an rhs of more operations than this is
+// differentiated on its tape: rhs's code instantiated on dual numbers is then most of the
+// header's compile time (n-trailer N = 32: 12 of 21 s at g++ -O2), the tape's table costs
+// almost none, and its interpreter runs within a small factor of the compiled dual code
+// (bench/jacobian/run.sh measures both).
+inline constexpr int kTapeJacobianMinOps = 2000;
+
+// --jacobian: the rules above (automatic), or the symbolic one wherever the derivation formed it,
+// or always forward-mode AD of rhs's code (for benchmarks and for users who want the smallest
+// header), or always AD on rhs's tape.
+enum class JacobianChoice { automatic, symbolic, forward_ad, tape_ad };
+
+// The header's jacobian_kind (and the --stats JSON's): how its jacobian is formed.
+inline const char* jacobian_kind(const KernelSet& ks) {
+  return ks.jacobian_symbolic ? "symbolic" : ks.jacobian_tape ? "forward-mode AD on the rhs tape" : "forward-mode AD";
+}
 
 // Only the kernels `outputs` asks for (a scene's outputs:) besides rhs, kinematics and jacobian;
 // the others stay empty and are not emitted.

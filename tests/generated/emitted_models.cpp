@@ -19,6 +19,7 @@
 #include "turntable_ball.hpp"
 #include "vehicle.hpp"
 #include "vehicle_dependent.hpp"
+#include "elementary_functions.hpp"
 // null-space variants
 #include "cartesian_pendulum_ns.hpp"
 #include "diff_drive_ns.hpp"
@@ -28,6 +29,20 @@
 #include "sled_dependent_ns.hpp"
 #include "sled_ns.hpp"
 #include "turntable_ball_ns.hpp"
+// the jacobian on rhs's tape (--jacobian tape)
+#include "chaplygin_ball_tape.hpp"
+#include "double_pendulum_ns_tape.hpp"
+#include "double_pendulum_tape.hpp"
+#include "elementary_functions_tape.hpp"
+#include "fourbar_cartesian_tape.hpp"
+#include "rolling_disk_ns_tape.hpp"
+#include "rolling_disk_tape.hpp"
+#include "sled_dependent_tape.hpp"
+#include "sled_ns_tape.hpp"
+#include "sled_tape.hpp"
+#include "turntable_ball_tape.hpp"
+#include "vehicle_dependent_tape.hpp"
+#include "vehicle_tape.hpp"
 
 namespace maggi::test {
 
@@ -100,6 +115,7 @@ const std::vector<EmittedModel>& emitted_models() {
       MAGGI_TEST_MODEL(fourbar_cartesian, "fourbar_cartesian.yaml"),
       MAGGI_TEST_MODEL(fourbar_cartesian_dependent, "fourbar_cartesian_dependent.yaml"),
       MAGGI_TEST_MODEL(chaplygin_ball, "chaplygin_ball.yaml"),
+      MAGGI_TEST_MODEL(elementary_functions, "../tests/generated/models/elementary_functions.yaml"),
   };
   return models;
 }
@@ -114,6 +130,34 @@ const std::vector<EmittedModel>& null_space_models() {
       MAGGI_TEST_MODEL(turntable_ball_ns, "turntable_ball.yaml"),
       MAGGI_TEST_MODEL(rolling_disk_ns, "rolling_disk.yaml"),
       MAGGI_TEST_MODEL(diff_drive_ns, "diff_drive.yaml"),
+  };
+  return models;
+}
+
+#define MAGGI_TAPE_MODEL(NS, FILE, BASE)                                                                       \
+  TapeModel {                                                                                                    \
+    MAGGI_TEST_MODEL(NS, FILE), BASE,                                                                            \
+        [](long double t, const long double* x, const long double* p, const long double* u, long double* J) {   \
+          NS::jacobian<long double>(t, x, NS::parameters_from_array(p), NS::inputs_from_array(u), J);            \
+        }                                                                                                        \
+  }
+
+const std::vector<TapeModel>& tape_models() {
+  static const std::vector<TapeModel> models = {
+      MAGGI_TAPE_MODEL(sled_tape, "sled.yaml", "sled"),
+      MAGGI_TAPE_MODEL(sled_dependent_tape, "sled_dependent.yaml", "sled_dependent"),
+      MAGGI_TAPE_MODEL(vehicle_tape, "vehicle.yaml", "vehicle"),
+      MAGGI_TAPE_MODEL(vehicle_dependent_tape, "vehicle_dependent.yaml", "vehicle_dependent"),
+      MAGGI_TAPE_MODEL(fourbar_cartesian_tape, "fourbar_cartesian.yaml", "fourbar_cartesian"),
+      MAGGI_TAPE_MODEL(chaplygin_ball_tape, "chaplygin_ball.yaml", "chaplygin_ball"),
+      MAGGI_TAPE_MODEL(rolling_disk_tape, "rolling_disk.yaml", "rolling_disk"),
+      MAGGI_TAPE_MODEL(double_pendulum_tape, "double_pendulum.yaml", "double_pendulum"),
+      MAGGI_TAPE_MODEL(turntable_ball_tape, "turntable_ball.yaml", "turntable_ball"),
+      MAGGI_TAPE_MODEL(sled_ns_tape, "sled.yaml", "sled_ns"),
+      MAGGI_TAPE_MODEL(rolling_disk_ns_tape, "rolling_disk.yaml", "rolling_disk_ns"),
+      MAGGI_TAPE_MODEL(double_pendulum_ns_tape, "double_pendulum.yaml", "double_pendulum_ns"),
+      MAGGI_TAPE_MODEL(elementary_functions_tape, "../tests/generated/models/elementary_functions.yaml",
+                       "elementary_functions"),
   };
   return models;
 }

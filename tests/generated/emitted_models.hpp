@@ -38,6 +38,16 @@ struct EmittedModel {
 const std::vector<EmittedModel>& emitted_models();
 // The models emitted with --formulation null_space (namespace STEM_ns), state [q, q'].
 const std::vector<EmittedModel>& null_space_models();
+// The models emitted with --jacobian tape (namespace STEM_tape, STEM_ns_tape for the null-space
+// formulation), each with the name of the header it is compared with (the same model emitted
+// without the option) and its jacobian in long double.
+struct TapeModel {
+  EmittedModel model;
+  std::string base;
+  void (*jacobian_long)(long double t, const long double* x, const long double* p, const long double* u,
+                        long double* J);
+};
+const std::vector<TapeModel>& tape_models();
 const EmittedModel& emitted_model(const std::string& name);
 
 }  // namespace maggi::test

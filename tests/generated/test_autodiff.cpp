@@ -190,3 +190,47 @@ TEST_CASE("kinetic_energy on AutoDiffScalar: Euler's theorem for T quadratic in 
     }
   }
 }
+
+// --jacobian tape (issue 11: Jacobians that cost no code size): rhs's kernel as a table run on
+// dual numbers must give the header's own jacobian. rhs is the same code in both headers, so it
+// is compared for equality (the same operations on the same inputs, in one translation unit).
+// The Jacobians: the tape does the operations of rhs's code in its order with the arithmetic of
+// the header's Dual, so against forward-mode AD of the code they agree to the last bit (measured:
+// 0 on every model but rolling_disk and chaplygin_ball, whose libm pow and g++'s expansion of
+// x^n round apart: 1e-14 of the scale); against a symbolic jacobian they differ by the rounding
+// of two operation orders, as in the Eigen comparison above: 1e-12 of the Jacobian's scale.
+TEST_CASE("the jacobian on rhs's tape is the header's own", "[generated][autodiff][tape]") {
+  for (const maggi::test::TapeModel& T : maggi::test::tape_models()) {
+    const EmittedModel& M = T.model;
+    const EmittedModel& B = emitted_model(T.base);
+    DYNAMIC_SECTION(M.name << " vs " << B.name << " (" << B.jacobian_kind << ")") {
+      REQUIRE(M.jacobian_kind == "forward-mode AD on the rhs tape");
+      REQUIRE(M.input_jacobian_kind == "forward-mode AD on the rhs tape");
+      REQUIRE(M.n == B.n);
+      REQUIRE(M.k == B.k);
+      REQUIRE(M.n_inputs == B.n_inputs);
+      Draw d;
+      const int ns = M.n + M.k, r = M.n_inputs;
+      for (int trial = 0; trial < 20; ++trial) {
+        std::vector<double> x, u, p = M.parameter_defaults;
+        random_point(d, ns, r, x, u);
+        std::vector<double> f(ns), fb(ns), J(ns * ns), Jb(ns * ns), Bt(ns * r + 1), Bb(ns * r + 1);
+        M.rhs(0.1, x.data(), p.data(), u.data(), f.data());
+        B.rhs(0.1, x.data(), p.data(), u.data(), fb.data());
+        CHECK(f == fb);
+        M.jacobian(0.1, x.data(), p.data(), u.data(), J.data());
+        B.jacobian(0.1, x.data(), p.data(), u.data(), Jb.data());
+        MAGGI_CHECK_VECTORS_SCALED(J, Jb, 1e-12, M.name + " jacobian vs " + B.name, 1.0);
+        M.input_jacobian(0.1, x.data(), p.data(), u.data(), Bt.data());
+        B.input_jacobian(0.1, x.data(), p.data(), u.data(), Bb.data());
+        MAGGI_CHECK_VECTORS_SCALED(Bt, Bb, 1e-12, M.name + " input_jacobian vs " + B.name, 1.0);
+        // long double: the same derivatives one precision up (double's rounding is the difference)
+        std::vector<long double> xl(x.begin(), x.end()), pl(p.begin(), p.end()), ul(u.begin(), u.end()),
+            Jl(ns * ns);
+        T.jacobian_long(0.1L, xl.data(), pl.data(), ul.data(), Jl.data());
+        std::vector<double> Jld(Jl.begin(), Jl.end());
+        MAGGI_CHECK_VECTORS_SCALED(J, Jld, 1e-12, M.name + " jacobian double vs long double", 1.0);
+      }
+    }
+  }
+}
