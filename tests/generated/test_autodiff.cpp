@@ -234,3 +234,13 @@ TEST_CASE("the jacobian on rhs's tape is the header's own", "[generated][autodif
     }
   }
 }
+
+// The rule of --jacobian auto (optimize.hpp): symbolic where it has at most 4x rhs's operations,
+// else AD of rhs's code up to kTapeJacobianMinOps = 2000 rhs operations, else AD on rhs's tape.
+TEST_CASE("--jacobian auto picks the tape for a large rhs only", "[generated][autodiff][tape]") {
+  CHECK(emitted_model("sled").jacobian_kind == "symbolic");                          // rhs 25 ops
+  CHECK(emitted_model("ntrailer_N4").jacobian_kind == "forward-mode AD");            // rhs 666 ops
+  CHECK(emitted_model("ntrailer_N16").jacobian_kind == "forward-mode AD on the rhs tape");  // 6291 ops
+  CHECK(emitted_model("ntrailer_N16").input_jacobian_kind == "forward-mode AD on the rhs tape");
+  CHECK(emitted_model("ntrailer_N4").input_jacobian_kind == "forward-mode AD");
+}
