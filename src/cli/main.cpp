@@ -51,11 +51,12 @@ int main(int argc, char** argv) {
                  "temporaries (faster to compile)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  app.add_option("--jacobian", opt.jacobian,
-                 "how the header's jacobian is formed: auto (symbolic where it has at most 4x the operations of "
-                 "rhs, else forward-mode AD: of rhs's code, or of rhs's tape when rhs has over 2000 operations), "
-                 "symbolic (wherever derived), ad (always AD of rhs's code), tape (always AD of rhs's tape: the "
-                 "fastest header to compile)")
+  app.add_option(
+         "--jacobian", opt.jacobian,
+         "how the header's jacobian is formed: auto (symbolic where it has at most 4x the operations of "
+         "rhs, else forward-mode AD: of rhs's code, or of rhs's tape when rhs has over 2000 operations), "
+         "symbolic (wherever derived), ad (always AD of rhs's code), tape (always AD of rhs's tape: the "
+         "fastest header to compile)")
       ->capture_default_str()
       ->check(CLI::IsMember({"auto", "symbolic", "ad", "tape"}));
   app.add_option("--formulation", opt.formulation,

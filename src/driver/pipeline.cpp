@@ -8,11 +8,11 @@
 
 #include <algorithm>
 #include <cctype>
-#include <chrono>
 #include <cerrno>
+#include <chrono>
 #include <cstdio>
-#include <cstring>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <ostream>
@@ -110,8 +110,9 @@ std::string jacobian_line(const KernelSet& ks, const std::string& choice) {
   if (choice != "auto")
     why.push_back("--jacobian " + choice);
   else if (ks.jacobian_tape)
-    why.push_back(fmt::format("rhs has {} > {} operations: its tape is differentiated, not a second copy of its code",
-                              ks.rhs.ops, kTapeJacobianMinOps));
+    why.push_back(
+        fmt::format("rhs has {} > {} operations: its tape is differentiated, not a second copy of its code",
+                    ks.rhs.ops, kTapeJacobianMinOps));
   return fmt::format("  jacobian: forward-mode AD of rhs{} ({})\n", ks.jacobian_tape ? " on its tape" : "",
                      fmt::format("{}", fmt::join(why, "; ")));
 }
@@ -356,8 +357,7 @@ int run_pipeline(const Options& opt, std::ostream& out, Diagnostics& diags) {
         sys->name, sys->n, sys->m, t_parse, t_derive, t_opt, t_emit, total, ks.rhs.ops, ks.reactions.ops,
         ks.rhs.ops + emitted_reaction_ops(ks, opt.split_at) + ks.kinematics.ops + ks.kinetic_energy.ops +
             ks.constraint_residuals.ops + (ks.jacobian_symbolic ? ks.jacobian.ops : 0),
-        peak_rss_bytes(), sys->strategy, opt.scene, jacobian_kind(ks),
-        singular_json(*sys));
+        peak_rss_bytes(), sys->strategy, opt.scene, jacobian_kind(ks), singular_json(*sys));
     files.emplace_back(opt.stats, json);
   }
   if (!files.empty()) {

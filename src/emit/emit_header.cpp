@@ -26,9 +26,10 @@ constexpr size_t kPartSize = 500;
 // Tangent directions per dual-number evaluation of rhs in the AD Jacobians (bench/jacobian_bench).
 constexpr int kJacobianChunk = 8;
 // The tape jacobian takes all directions in one pass where its register file of dual numbers fits
-// in this many doubles (n-trailer N = 32: 37 directions x 1209 registers, 367 KB), else as few
-// equal passes as fit: its cost per step is mostly the dispatch, which one wide pass pays once
-// (bench/jacobian: N = 32 455 us in one pass, 809 in passes of 8; N = 16 86 vs 135 us).
+// in this many doubles (n-trailer N = 32: 37 directions x 1209 registers, 367 KB, on the stack as
+// every kernel's workspace), else as few equal passes as fit: its cost per step is mostly the
+// dispatch, which one wide pass pays once (passes of 8 instead made N = 32's jacobian 1.8x and
+// N = 16's 1.6x slower; bench/README.md, "The jacobian on rhs's tape").
 constexpr long kTapeRegisterDoubles = 48 * 1024;
 
 using SymSet = std::unordered_set<ex, std::hash<ex>, ex_is_equal>;
@@ -436,7 +437,6 @@ class HeaderWriter {
     return s;
   }
 
-
   // The tape interpreters (detail_::run_tape): one case per tape::Op, generated from the enum so
   // that the table the emitter writes and the code that reads it cannot disagree. The first runs
   // on any Scalar; the second, for detail_::Dual, does each step in place with the arithmetic of
@@ -448,38 +448,79 @@ class HeaderWriter {
       // any Scalar: r[s.r] = e. Dual: v, then the tangent r.d = sa a.d (+ sb b.d when sb is set)
       std::string e, v, sa, sb;
       switch (Op(o)) {
-        case Op::x: e = "x[s.a]"; break;
-        case Op::p: e = "p[s.a]"; break;
-        case Op::u: e = "u[s.a]"; break;
-        case Op::t: e = "t"; break;
-        case Op::constant: e = "Scalar(c[s.a])"; break;
-        case Op::add: e = "r[s.a] + r[s.b]", v = "a.v + b.v", sa = "T(1)", sb = "T(1)"; break;
-        case Op::sub: e = "r[s.a] - r[s.b]", v = "a.v - b.v", sa = "T(1)", sb = "T(-1)"; break;
-        case Op::mul: e = "r[s.a] * r[s.b]", v = "a.v * b.v", sa = "b.v", sb = "a.v"; break;
-        case Op::div: e = "r[s.a] / r[s.b]", v = "a.v / b.v", sa = "T(1) / b.v", sb = "-v / b.v"; break;
-        case Op::neg: e = "-r[s.a]", v = "-a.v", sa = "T(-1)"; break;
-        case Op::powi: e = "pow(r[s.a], s.b)", v = "pow(a.v, s.b)", sa = "T(s.b) * pow(a.v, s.b - 1)"; break;
-        case Op::pow: e = "pow(r[s.a], r[s.b])", v = "pow(a.v, b.v)", sa = "b.v * pow(a.v, b.v - T(1))"; break;
-        case Op::sqrt: e = "sqrt(r[s.a])", v = "sqrt(a.v)", sa = "T(1) / (T(2) * v)"; break;
-        case Op::sin: e = "sin(r[s.a])", v = "sin(a.v)", sa = "cos(a.v)"; break;
-        case Op::cos: e = "cos(r[s.a])", v = "cos(a.v)", sa = "-sin(a.v)"; break;
-        case Op::tan: e = "tan(r[s.a])", v = "tan(a.v)", sa = "T(1) + v * v"; break;
-        case Op::exp: e = "exp(r[s.a])", v = "exp(a.v)", sa = "v"; break;
-        case Op::log: e = "log(r[s.a])", v = "log(a.v)", sa = "T(1) / a.v"; break;
+        case Op::x:
+          e = "x[s.a]";
+          break;
+        case Op::p:
+          e = "p[s.a]";
+          break;
+        case Op::u:
+          e = "u[s.a]";
+          break;
+        case Op::t:
+          e = "t";
+          break;
+        case Op::constant:
+          e = "Scalar(c[s.a])";
+          break;
+        case Op::add:
+          e = "r[s.a] + r[s.b]", v = "a.v + b.v", sa = "T(1)", sb = "T(1)";
+          break;
+        case Op::sub:
+          e = "r[s.a] - r[s.b]", v = "a.v - b.v", sa = "T(1)", sb = "T(-1)";
+          break;
+        case Op::mul:
+          e = "r[s.a] * r[s.b]", v = "a.v * b.v", sa = "b.v", sb = "a.v";
+          break;
+        case Op::div:
+          e = "r[s.a] / r[s.b]", v = "a.v / b.v", sa = "T(1) / b.v", sb = "-v / b.v";
+          break;
+        case Op::neg:
+          e = "-r[s.a]", v = "-a.v", sa = "T(-1)";
+          break;
+        case Op::powi:
+          e = "pow(r[s.a], s.b)", v = "pow(a.v, s.b)", sa = "T(s.b) * pow(a.v, s.b - 1)";
+          break;
+        case Op::pow:
+          e = "pow(r[s.a], r[s.b])", v = "pow(a.v, b.v)", sa = "b.v * pow(a.v, b.v - T(1))";
+          break;
+        case Op::sqrt:
+          e = "sqrt(r[s.a])", v = "sqrt(a.v)", sa = "T(1) / (T(2) * v)";
+          break;
+        case Op::sin:
+          e = "sin(r[s.a])", v = "sin(a.v)", sa = "cos(a.v)";
+          break;
+        case Op::cos:
+          e = "cos(r[s.a])", v = "cos(a.v)", sa = "-sin(a.v)";
+          break;
+        case Op::tan:
+          e = "tan(r[s.a])", v = "tan(a.v)", sa = "T(1) + v * v";
+          break;
+        case Op::exp:
+          e = "exp(r[s.a])", v = "exp(a.v)", sa = "v";
+          break;
+        case Op::log:
+          e = "log(r[s.a])", v = "log(a.v)", sa = "T(1) / a.v";
+          break;
       }
       cases += fmt::format("      case {}: r[s.r] = {}; break;\n", o, e);
       if (v.empty()) {
-        loads += fmt::format("      case {}: r[s.r] = {}; continue;\n", o, Op(o) == Op::constant ? "D(T(c[s.a]))" : e);
+        loads += fmt::format("      case {}: r[s.r] = {}; continue;\n", o,
+                             Op(o) == Op::constant ? "D(T(c[s.a]))" : e);
         continue;
       }
       std::string body = fmt::format("        const T v = {};\n", v);
       if (Op(o) == Op::pow) {  // as Dual's pow: a constant exponent (b.d = 0, the kernels' case) is a chain
-        body += "        bool constant_exponent = true;\n"
-                "        for (int j = 0; j < C; ++j) constant_exponent = constant_exponent && b.d[j] == T(0);\n"
-                "        if (constant_exponent)\n"
-                "          tangent_scale<T, C>(r[s.r].d, " + sa + ", a.d);\n"
-                "        else\n"
-                "          tangent_lincomb<T, C>(r[s.r].d, " + sa + ", a.d, v * log(a.v), b.d);\n";
+        body +=
+            "        bool constant_exponent = true;\n"
+            "        for (int j = 0; j < C; ++j) constant_exponent = constant_exponent && b.d[j] == T(0);\n"
+            "        if (constant_exponent)\n"
+            "          tangent_scale<T, C>(r[s.r].d, " +
+            sa +
+            ", a.d);\n"
+            "        else\n"
+            "          tangent_lincomb<T, C>(r[s.r].d, " +
+            sa + ", a.d, v * log(a.v), b.d);\n";
       } else if (!sb.empty()) {
         body += fmt::format("        tangent_lincomb<T, C>(r[s.r].d, {}, a.d, {}, b.d);\n", sa, sb);
       } else {
@@ -493,23 +534,28 @@ class HeaderWriter {
         "  using std::sqrt;\n  using std::tan;\n";
     return "// A straight-line kernel as data: step i writes register r[code[i].r] from x, p, u, t, a\n"
            "// constant c[a] or registers written before it (op codes: maggi-gen's emit/tape.hpp). The\n"
-           "// tape jacobian runs rhs's tape on dual numbers: g++ compiles this loop once, not rhs's code again.\n"
+           "// tape jacobian runs rhs's tape on dual numbers: g++ compiles this loop once, not rhs's code "
+           "again.\n"
            "struct TapeStep {\n  unsigned char op;\n  int r, a, b;\n};\n"
            "template <class Scalar>\n"
            "void run_tape(const TapeStep* code, int size, const long double* c, [[maybe_unused]] Scalar t,\n"
            "              const Scalar* x, const Scalar* p, const Scalar* u, Scalar* r) {\n" +
-           usings + "  for (int i = 0; i < size; ++i) {\n    const TapeStep& s = code[i];\n    switch (s.op) {\n" +
+           usings +
+           "  for (int i = 0; i < size; ++i) {\n    const TapeStep& s = code[i];\n    switch (s.op) {\n" +
            cases + "    }\n  }\n}\n" +
-           "// The same on dual numbers, in place, with the arithmetic of Dual's operators (the same results\n"
-           "// to the last bit). r[s.r] may be a or b (registers are reused): v and the tangent coefficients\n"
+           "// The same on dual numbers, in place, with the arithmetic of Dual's operators (the same "
+           "results\n"
+           "// to the last bit). r[s.r] may be a or b (registers are reused): v and the tangent "
+           "coefficients\n"
            "// are taken first, and each tangent entry is read before it is written.\n"
            "template <class T, int C>\n"
-           "void run_tape(const TapeStep* code, int size, const long double* c, [[maybe_unused]] Dual<T, C> t,\n"
+           "void run_tape(const TapeStep* code, int size, const long double* c, [[maybe_unused]] Dual<T, C> "
+           "t,\n"
            "              const Dual<T, C>* x, const Dual<T, C>* p, const Dual<T, C>* u, Dual<T, C>* r) {\n"
            "  using D = Dual<T, C>;\n" +
            usings +
-           "  for (int i = 0; i < size; ++i) {\n    const TapeStep& s = code[i];\n    switch (s.op) {\n" + loads +
-           "      default: break;\n    }\n    const D& a = r[s.a];\n    switch (s.op) {\n" + dual +
+           "  for (int i = 0; i < size; ++i) {\n    const TapeStep& s = code[i];\n    switch (s.op) {\n" +
+           loads + "      default: break;\n    }\n    const D& a = r[s.a];\n    switch (s.op) {\n" + dual +
            "      default: break;\n    }\n  }\n}\n";
   }
 
@@ -523,10 +569,9 @@ class HeaderWriter {
     for (size_t i = 0; i < pr.code.size(); ++i) {
       const tape::Instr& in = pr.code[i];
       int a = in.a, b = in.b;
-      const bool binary = in.op == tape::Op::add || in.op == tape::Op::sub || in.op == tape::Op::mul ||
-                          in.op == tape::Op::div || in.op == tape::Op::pow;
-      if (in.op > tape::Op::constant) a = slots.slot[size_t(in.a)];
-      if (binary) b = slots.slot[size_t(in.b)];
+      const int operands = tape::register_operands(in.op);
+      if (operands >= 1) a = slots.slot[size_t(in.a)];
+      if (operands == 2) b = slots.slot[size_t(in.b)];
       steps += fmt::format("{{{},{},{},{}}},{}", int(in.op), slots.slot[i], a, b, i % 8 == 7 ? "\n" : "");
     }
     for (size_t i = 0; i < pr.constants.size(); ++i) {
@@ -535,18 +580,22 @@ class HeaderWriter {
       consts += std::string(buf) + (i % 8 == 7 ? ",\n" : ",");
     }
     std::string s = "namespace detail_ {\n" + tape_interpreter();
-    s += fmt::format("// rhs's kernel as a tape: {} steps ({} operations) in {} registers.\n", pr.code.size(), pr.ops,
-                     slots.count);
+    s += fmt::format("// rhs's kernel as a tape: {} steps ({} operations) in {} registers.\n", pr.code.size(),
+                     pr.ops, slots.count);
     s += fmt::format("inline constexpr TapeStep rhs_tape_[{}] = {{\n{}}};\n", pr.code.size(), steps);
     s += fmt::format("inline constexpr long double rhs_tape_constants_[{}] = {{{}}};\n",
-                     std::max<size_t>(pr.constants.size(), 1), pr.constants.empty() ? std::string("0") : consts);
+                     std::max<size_t>(pr.constants.size(), 1),
+                     pr.constants.empty() ? std::string("0") : consts);
     const OutputText reg = [&](size_t i) { return fmt::format("r_[{}]", slots.slot[size_t(pr.outputs[i])]); };
     std::string tail = rhs_tail(ks.rhs, reg);
-    s += "// rhs evaluated on its tape (parameters and inputs as arrays in parameter_names / input_names order).\n";
+    s += "// rhs evaluated on its tape (parameters and inputs as arrays in parameter_names / input_names "
+         "order).\n";
     s += "template <class Scalar>\n"
-         "void rhs_on_tape(Scalar t, const Scalar* x_, const Scalar* pa_, const Scalar* ua_, Scalar* xdot_) {\n";
+         "void rhs_on_tape(Scalar t, const Scalar* x_, const Scalar* pa_, const Scalar* ua_, Scalar* xdot_) "
+         "{\n";
     s += fmt::format("  Scalar r_[{}];\n", std::max(slots.count, 1));
-    s += fmt::format("  run_tape(rhs_tape_, {}, rhs_tape_constants_, t, x_, pa_, ua_, r_);\n", pr.code.size());
+    s +=
+        fmt::format("  run_tape(rhs_tape_, {}, rhs_tape_constants_, t, x_, pa_, ua_, r_);\n", pr.code.size());
     s += tail + "}\n}  // namespace detail_\n\n";
 
     const auto duals = [&](const char* name, const char* strct, const std::vector<std::string>& names) {
@@ -562,32 +611,37 @@ class HeaderWriter {
     const auto dual = [&](int w) {
       return fmt::format("  using D_ = detail_::Dual<Scalar, {}>;\n", w) + duals("pd_", "p_", pn);
     };
-    s += function(Kernel{}, "jacobian",
-                  fmt::format("// d(xdot)/dx, row-major (n_state x n_state), by forward-mode automatic differentiation of\n"
-                              "// rhs on its tape ({} directions per pass; jacobian_kind says which): exact to rounding, and\n"
-                              "// no second copy of rhs's code for the compiler.\n",
-                              width),
-                  "Scalar* J_",
-                  dual(width) + duals("ud_", "u_", un) +
-                      fmt::format("  detail_::forward_jacobian<{0}, {1}, {1}>(\n"
-                                  "      x_, [&](const D_* xd_, D_* fd_) {{ detail_::rhs_on_tape<D_>(D_(t), xd_, pd_, ud_, fd_); }}, J_);\n",
-                                  width, ns));
+    s += function(
+        Kernel{}, "jacobian",
+        fmt::format(
+            "// d(xdot)/dx, row-major (n_state x n_state), by forward-mode automatic differentiation of\n"
+            "// rhs on its tape ({} directions per pass; jacobian_kind says which): exact to rounding, and\n"
+            "// no second copy of rhs's code for the compiler.\n",
+            width),
+        "Scalar* J_",
+        dual(width) + duals("ud_", "u_", un) +
+            fmt::format("  detail_::forward_jacobian<{0}, {1}, {1}>(\n"
+                        "      x_, [&](const D_* xd_, D_* fd_) {{ detail_::rhs_on_tape<D_>(D_(t), xd_, pd_, "
+                        "ud_, fd_); }}, J_);\n",
+                        width, ns));
     std::string ibody;
     if (nu > 0) {
       std::vector<std::string> ua;
       for (const auto& u : un) ua.push_back("u_." + u);
       ibody = dual(input_width) + fmt::format(
-                         "  D_ xd_[{0}];\n"
-                         "  for (int i = 0; i < {0}; ++i) xd_[i] = D_(x_[i]);\n"
-                         "  const Scalar ua_[{1}] = {{{2}}};\n"
-                         "  detail_::forward_jacobian<{3}, {1}, {0}>(\n"
-                         "      ua_, [&](const D_* ud_, D_* fd_) {{ detail_::rhs_on_tape<D_>(D_(t), xd_, pd_, ud_, fd_); }}, B_);\n",
-                         ns, nu, join(ua, ", "), input_width);
+                                      "  D_ xd_[{0}];\n"
+                                      "  for (int i = 0; i < {0}; ++i) xd_[i] = D_(x_[i]);\n"
+                                      "  const Scalar ua_[{1}] = {{{2}}};\n"
+                                      "  detail_::forward_jacobian<{3}, {1}, {0}>(\n"
+                                      "      ua_, [&](const D_* ud_, D_* fd_) {{ "
+                                      "detail_::rhs_on_tape<D_>(D_(t), xd_, pd_, ud_, fd_); }}, B_);\n",
+                                      ns, nu, join(ua, ", "), input_width);
     }
-    s += function(Kernel{}, "input_jacobian",
-                  "// d(xdot)/du, row-major (n_state x n_inputs), by forward-mode automatic differentiation of rhs\n"
-                  "// on its tape in the inputs (input_jacobian_kind).\n",
-                  "[[maybe_unused]] Scalar* B_", ibody);
+    s += function(
+        Kernel{}, "input_jacobian",
+        "// d(xdot)/du, row-major (n_state x n_inputs), by forward-mode automatic differentiation of rhs\n"
+        "// on its tape in the inputs (input_jacobian_kind).\n",
+        "[[maybe_unused]] Scalar* B_", ibody);
     return s;
   }
 
@@ -840,20 +894,22 @@ std::string emit_header(const ModelSpec& spec, const MaggiSystem& sys, const Ker
       {"K", std::to_string(sys.k)},
       {"STATE", join(w.state_names(), ", ")},
       {"SPEEDS", sys.formulation == Formulation::null_space ? "the coordinate rates q'"
-                 : sys.hadamard                               ? "the independent coordinate rates (Eq. 36)"
-                                                              : "the quasi-velocities (Eq. 19)"},
+                 : sys.hadamard                             ? "the independent coordinate rates (Eq. 36)"
+                                                            : "the quasi-velocities (Eq. 19)"},
       {"NUMERIC_HELPERS", sys.formulation == Formulation::null_space && sys.m > 0
                               ? templates::render("null_space_solve.hpp.in", {})
                               : std::string()},
-      {"OPS", fmt::format("rhs {}, reactions {}, kinematics {}, kinetic_energy {}, constraint_residuals {}, jacobian {}",
-                          ks.rhs.ops, ops_or(ks.outputs.reactions, ks.reactions), ks.kinematics.ops,
-                          ops_or(ks.outputs.energy, ks.kinetic_energy),
-                          ops_or(ks.outputs.residuals, ks.constraint_residuals),
-                          ks.jacobian_symbolic ? std::to_string(ks.jacobian.ops)
-                                               : fmt::format("(forward-mode AD of rhs{}; symbolic would be {})",
-                                                             ks.jacobian_tape ? " on its tape" : "",
-                                                             ks.jacobian.ops > 0 ? std::to_string(ks.jacobian.ops) + " ops"
-                                                                                 : std::string("too large to form")))},
+      {"OPS",
+       fmt::format(
+           "rhs {}, reactions {}, kinematics {}, kinetic_energy {}, constraint_residuals {}, jacobian {}",
+           ks.rhs.ops, ops_or(ks.outputs.reactions, ks.reactions), ks.kinematics.ops,
+           ops_or(ks.outputs.energy, ks.kinetic_energy),
+           ops_or(ks.outputs.residuals, ks.constraint_residuals),
+           ks.jacobian_symbolic ? std::to_string(ks.jacobian.ops)
+                                : fmt::format("(forward-mode AD of rhs{}; symbolic would be {})",
+                                              ks.jacobian_tape ? " on its tape" : "",
+                                              ks.jacobian.ops > 0 ? std::to_string(ks.jacobian.ops) + " ops"
+                                                                  : std::string("too large to form")))},
       {"SPECIALIZATION", specialization_lines(spec)},
       {"NAMESPACE", spec.name},
       {"DECLARATIONS", w.declarations(ks)},

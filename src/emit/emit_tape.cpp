@@ -281,12 +281,9 @@ Slots allocate_slots(const Program& pr) {
   const std::int32_t size = std::int32_t(pr.code.size());
   // the last instruction that reads each register (outputs: past the end, so they survive the run)
   std::vector<std::int32_t> last(pr.code.size(), -1);
-  const auto reads = [](Op op) { return op >= Op::add ? (op == Op::add || op == Op::sub || op == Op::mul ||
-                                                         op == Op::div || op == Op::pow ? 2 : 1)
-                                                      : 0; };
   for (std::int32_t i = 0; i < size; ++i) {
     const Instr& in = pr.code[std::size_t(i)];
-    const int k = reads(in.op);
+    const int k = register_operands(in.op);
     if (k >= 1) last[std::size_t(in.a)] = i;
     if (k == 2) last[std::size_t(in.b)] = i;
   }
@@ -296,7 +293,7 @@ Slots allocate_slots(const Program& pr) {
   std::vector<std::int32_t> free;  // LIFO: a slot just freed is the one most likely still in cache
   for (std::int32_t i = 0; i < size; ++i) {
     const Instr& in = pr.code[std::size_t(i)];
-    const int k = reads(in.op);
+    const int k = register_operands(in.op);
     // operands whose last reader is this instruction free their slots before it writes: the
     // evaluator reads r[a], r[b] before it stores r[dst], so dst may be one of them
     if (k >= 1 && last[std::size_t(in.a)] == i) free.push_back(s.slot[std::size_t(in.a)]);
@@ -415,18 +412,8 @@ std::optional<Tape> parse_tape(const std::string& text, std::string* error) {
         case Op::constant:
           ok = a >= 0 && a < long(nk);
           break;
-        case Op::add:
-        case Op::sub:
-        case Op::mul:
-        case Op::div:
-        case Op::pow:
-          ok = a >= 0 && a < reg && b >= 0 && b < reg;
-          break;
-        case Op::powi:
-          ok = a >= 0 && a < reg;
-          break;
-        default:
-          ok = a >= 0 && a < reg;
+        default:  // the operations: their registers written before them
+          ok = a >= 0 && a < reg && (register_operands(o) < 2 || (b >= 0 && b < reg));
           break;
       }
       if (!ok) return fail(fmt::format("instruction {} of {} refers outside the tape", r, kPrograms[i]));

@@ -36,6 +36,13 @@ enum class Op : std::uint8_t {
   log,
 };
 
+// How many registers an instruction reads: 0 for the loads (x, p, u, t, constant), 2 for the
+// binary operations, 1 for the others (powi's b is its exponent, not a register).
+constexpr int register_operands(Op op) {
+  if (op < Op::add) return 0;
+  return op == Op::add || op == Op::sub || op == Op::mul || op == Op::div || op == Op::pow ? 2 : 1;
+}
+
 struct Instr {
   Op op;
   std::int32_t a = 0, b = 0;

@@ -81,12 +81,14 @@ KernelSet optimize(const MaggiSystem& s, const OutputSelection& outputs, Jacobia
       for (int a = 0; a < s.k; ++a) jac.push_back(s.df(a, j));
     }
     ks.jacobian = build_kernel("jacobian", jac, s.steps);
-    ks.jacobian_symbolic = s.k > 0 && (choice == JacobianChoice::symbolic ||
-                                       (choice == JacobianChoice::automatic &&
-                                        ks.jacobian.ops <= kSymbolicJacobianMaxRatio * ks.rhs.ops));
+    ks.jacobian_symbolic =
+        s.k > 0 &&
+        (choice == JacobianChoice::symbolic ||
+         (choice == JacobianChoice::automatic && ks.jacobian.ops <= kSymbolicJacobianMaxRatio * ks.rhs.ops));
   }
-  ks.jacobian_tape = !ks.jacobian_symbolic && (choice == JacobianChoice::tape_ad ||
-                                               (choice == JacobianChoice::automatic && ks.rhs.ops > kTapeJacobianMinOps));
+  ks.jacobian_tape =
+      !ks.jacobian_symbolic && (choice == JacobianChoice::tape_ad ||
+                                (choice == JacobianChoice::automatic && ks.rhs.ops > kTapeJacobianMinOps));
   return ks;
 }
 

@@ -51,7 +51,9 @@ enum class JacobianChoice { automatic, symbolic, forward_ad, tape_ad };
 
 // The header's jacobian_kind (and the --stats JSON's): how its jacobian is formed.
 inline const char* jacobian_kind(const KernelSet& ks) {
-  return ks.jacobian_symbolic ? "symbolic" : ks.jacobian_tape ? "forward-mode AD on the rhs tape" : "forward-mode AD";
+  return ks.jacobian_symbolic ? "symbolic"
+         : ks.jacobian_tape   ? "forward-mode AD on the rhs tape"
+                              : "forward-mode AD";
 }
 
 // Only the kernels `outputs` asks for (a scene's outputs:) besides rhs, kinematics and jacobian;

@@ -7,6 +7,7 @@
 #include "diff_drive.hpp"
 #include "diff_drive_flat.hpp"
 #include "double_pendulum.hpp"
+#include "elementary_functions.hpp"
 #include "fourbar_cartesian.hpp"
 #include "fourbar_cartesian_dependent.hpp"
 #include "ntrailer_N1.hpp"
@@ -19,7 +20,6 @@
 #include "turntable_ball.hpp"
 #include "vehicle.hpp"
 #include "vehicle_dependent.hpp"
-#include "elementary_functions.hpp"
 // null-space variants
 #include "cartesian_pendulum_ns.hpp"
 #include "diff_drive_ns.hpp"
@@ -134,12 +134,16 @@ const std::vector<EmittedModel>& null_space_models() {
   return models;
 }
 
-#define MAGGI_TAPE_MODEL(NS, FILE, BASE)                                                                       \
-  TapeModel {                                                                                                    \
-    MAGGI_TEST_MODEL(NS, FILE), BASE,                                                                            \
-        [](long double t, const long double* x, const long double* p, const long double* u, long double* J) {   \
-          NS::jacobian<long double>(t, x, NS::parameters_from_array(p), NS::inputs_from_array(u), J);            \
-        }                                                                                                        \
+#define MAGGI_TAPE_MODEL(NS, FILE, BASE)                                                              \
+  TapeModel {                                                                                         \
+    MAGGI_TEST_MODEL(NS, FILE), BASE,                                                                 \
+        [](long double t, const long double* x, const long double* p, const long double* u,           \
+           long double* J) {                                                                          \
+          NS::jacobian<long double>(t, x, NS::parameters_from_array(p), NS::inputs_from_array(u), J); \
+        },                                                                                            \
+        [](double t, const double* x, const double* p, const double* u, double* xd) {                 \
+          NS::detail_::rhs_on_tape<double>(t, x, p, u, xd);                                           \
+        }                                                                                             \
   }
 
 const std::vector<TapeModel>& tape_models() {

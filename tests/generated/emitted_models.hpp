@@ -46,6 +46,8 @@ struct TapeModel {
   std::string base;
   void (*jacobian_long)(long double t, const long double* x, const long double* p, const long double* u,
                         long double* J);
+  // detail_::rhs_on_tape<double>: rhs evaluated on its tape by the generic interpreter
+  void (*rhs_on_tape)(double t, const double* x, const double* p, const double* u, double* xdot);
 };
 const std::vector<TapeModel>& tape_models();
 const EmittedModel& emitted_model(const std::string& name);

@@ -218,6 +218,11 @@ TEST_CASE("the jacobian on rhs's tape is the header's own", "[generated][autodif
         M.rhs(0.1, x.data(), p.data(), u.data(), f.data());
         B.rhs(0.1, x.data(), p.data(), u.data(), fb.data());
         CHECK(f == fb);
+        // the tape itself, on double (the generic interpreter): rhs's value, the same operations
+        // in the same order; they differ only where libm's pow and g++'s x^n round apart
+        std::vector<double> ft(ns);
+        T.rhs_on_tape(0.1, x.data(), p.data(), u.data(), ft.data());
+        MAGGI_CHECK_VECTORS_SCALED(ft, f, 1e-12, M.name + " rhs_on_tape vs rhs", 1.0);
         M.jacobian(0.1, x.data(), p.data(), u.data(), J.data());
         B.jacobian(0.1, x.data(), p.data(), u.data(), Jb.data());
         MAGGI_CHECK_VECTORS_SCALED(J, Jb, 1e-12, M.name + " jacobian vs " + B.name, 1.0);
@@ -238,8 +243,8 @@ TEST_CASE("the jacobian on rhs's tape is the header's own", "[generated][autodif
 // The rule of --jacobian auto (optimize.hpp): symbolic where it has at most 4x rhs's operations,
 // else AD of rhs's code up to kTapeJacobianMinOps = 2000 rhs operations, else AD on rhs's tape.
 TEST_CASE("--jacobian auto picks the tape for a large rhs only", "[generated][autodiff][tape]") {
-  CHECK(emitted_model("sled").jacobian_kind == "symbolic");                          // rhs 25 ops
-  CHECK(emitted_model("ntrailer_N4").jacobian_kind == "forward-mode AD");            // rhs 666 ops
+  CHECK(emitted_model("sled").jacobian_kind == "symbolic");                                 // rhs 25 ops
+  CHECK(emitted_model("ntrailer_N4").jacobian_kind == "forward-mode AD");                   // rhs 666 ops
   CHECK(emitted_model("ntrailer_N16").jacobian_kind == "forward-mode AD on the rhs tape");  // 6291 ops
   CHECK(emitted_model("ntrailer_N16").input_jacobian_kind == "forward-mode AD on the rhs tape");
   CHECK(emitted_model("ntrailer_N4").input_jacobian_kind == "forward-mode AD");

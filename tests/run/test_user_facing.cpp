@@ -155,6 +155,9 @@ TEST_CASE("simulate --set overrides parameters and initial values and reuses the
   int code = -1;
   maggi::run::SessionRequest req;
   req.scene_path = source_path("models/scenes/sled_free.yaml");
+  // compiled, waited for: with auto the first session could still be on the tape evaluator while
+  // the background compile runs, and whether the second found the object would depend on timing
+  req.backend = "compiled";
   auto first = maggi::run::open_session(req, &code);
   REQUIRE(first);
   req.settings = {"I=0.5", "v=pi/10", "w=2*0.75"};
