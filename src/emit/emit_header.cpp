@@ -443,7 +443,7 @@ class HeaderWriter {
   // Dual's operators (combine, chain): the same results, without a call and a copy per step.
   static std::string tape_interpreter() {
     using tape::Op;
-    std::string cases, loads, dual;
+    std::string cases, dual;
     for (int o = 0; o <= int(Op::log); ++o) {
       // any Scalar: r[s.r] = e. Dual: v, then the tangent r.d = sa a.d (+ sb b.d when sb is set)
       std::string e, v, sa, sb;
@@ -505,8 +505,8 @@ class HeaderWriter {
       }
       cases += fmt::format("      case {}: r[s.r] = {}; break;\n", o, e);
       if (v.empty()) {
-        loads += fmt::format("      case {}: r[s.r] = {}; continue;\n", o,
-                             Op(o) == Op::constant ? "D(T(c[s.a]))" : e);
+        dual += fmt::format("      case {}: r[s.r] = {}; break;\n", o,
+                            Op(o) == Op::constant ? "D(T(c[s.a]))" : e);
         continue;
       }
       std::string body = fmt::format("        const T v = {};\n", v);
@@ -526,16 +526,20 @@ class HeaderWriter {
       } else {
         body += fmt::format("        tangent_scale<T, C>(r[s.r].d, {}, a.d);\n", sa);
       }
-      dual += fmt::format("      case {}: {{\n{}{}        r[s.r].v = v;\n        break;\n      }}\n", o,
-                          sb.empty() && Op(o) != Op::pow ? "" : "        const D& b = r[s.b];\n", body);
+      dual += fmt::format(
+          "      case {}: {{\n        const D& a = r[s.a];\n{}{}        r[s.r].v = v;\n        break;\n      "
+          "}}\n",
+          o, sb.empty() && Op(o) != Op::pow ? "" : "        const D& b = r[s.b];\n", body);
     }
     const std::string usings =
         "  using std::cos;\n  using std::exp;\n  using std::log;\n  using std::pow;\n  using std::sin;\n"
         "  using std::sqrt;\n  using std::tan;\n";
-    return "// A straight-line kernel as data: step i writes register r[code[i].r] from x, p, u, t, a\n"
-           "// constant c[a] or registers written before it (op codes: maggi-gen's emit/tape.hpp). The\n"
-           "// tape jacobian runs rhs's tape on dual numbers: g++ compiles this loop once, not rhs's code "
-           "again.\n"
+    // (one switch per step: its indirect jump is most of the interpreter's time)
+    return std::string(
+               "// A straight-line kernel as data: step i writes register r[code[i].r] from x, p, u, t,\n") +
+           "// a constant c[a] or registers written before it (op codes: maggi-gen's emit/tape.hpp).\n"
+           "// The tape jacobian runs rhs's tape on dual numbers: g++ compiles this loop once, not\n"
+           "// rhs's code again.\n"
            "struct TapeStep {\n  unsigned char op;\n  int r, a, b;\n};\n"
            "template <class Scalar>\n"
            "void run_tape(const TapeStep* code, int size, const long double* c, [[maybe_unused]] Scalar t,\n"
@@ -543,11 +547,9 @@ class HeaderWriter {
            usings +
            "  for (int i = 0; i < size; ++i) {\n    const TapeStep& s = code[i];\n    switch (s.op) {\n" +
            cases + "    }\n  }\n}\n" +
-           "// The same on dual numbers, in place, with the arithmetic of Dual's operators (the same "
-           "results\n"
-           "// to the last bit). r[s.r] may be a or b (registers are reused): v and the tangent "
-           "coefficients\n"
-           "// are taken first, and each tangent entry is read before it is written.\n"
+           "// The same on dual numbers, in place, with the arithmetic of Dual's operators (the same\n"
+           "// results to the last bit). r[s.r] may be a or b (registers are reused): v and the tangent\n"
+           "// coefficients are taken first, and each tangent entry is read before it is written.\n"
            "template <class T, int C>\n"
            "void run_tape(const TapeStep* code, int size, const long double* c, [[maybe_unused]] Dual<T, C> "
            "t,\n"
@@ -555,8 +557,7 @@ class HeaderWriter {
            "  using D = Dual<T, C>;\n" +
            usings +
            "  for (int i = 0; i < size; ++i) {\n    const TapeStep& s = code[i];\n    switch (s.op) {\n" +
-           loads + "      default: break;\n    }\n    const D& a = r[s.a];\n    switch (s.op) {\n" + dual +
-           "      default: break;\n    }\n  }\n}\n";
+           dual + "    }\n  }\n}\n";
   }
 
   // rhs's tape as tables and rhs_on_tape, the same function as rhs (its tail is rhs's, reading
