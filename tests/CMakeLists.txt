@@ -16,7 +16,7 @@ maggi_add_test(test_parse parse/test_invalid_models.cpp parse/test_expressions.c
 maggi_add_test(test_derive derive/test_sled_symbolic.cpp derive/test_assemble.cpp derive/test_hadamard.cpp
   derive/test_readable.cpp derive/test_kinematics.cpp derive/test_quaternion_kinematics.cpp)
 target_link_libraries(test_derive PRIVATE Eigen3::Eigen)
-maggi_add_test(test_emit emit/test_printers.cpp emit/test_latex.cpp)
+maggi_add_test(test_emit emit/test_printers.cpp emit/test_latex.cpp emit/test_tape_slots.cpp)
 maggi_add_test(test_optimize optimize/test_cse.cpp)
 
 # Emit headers at build time with the CLI itself, then compile a test against them.
