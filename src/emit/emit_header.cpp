@@ -447,62 +447,29 @@ class HeaderWriter {
     for (int o = 0; o <= int(Op::log); ++o) {
       // any Scalar: r[s.r] = e. Dual: v, then the tangent r.d = sa a.d (+ sb b.d when sb is set)
       std::string e, v, sa, sb;
+      // a table, one line per op:
+      // clang-format off
       switch (Op(o)) {
-        case Op::x:
-          e = "x[s.a]";
-          break;
-        case Op::p:
-          e = "p[s.a]";
-          break;
-        case Op::u:
-          e = "u[s.a]";
-          break;
-        case Op::t:
-          e = "t";
-          break;
-        case Op::constant:
-          e = "Scalar(c[s.a])";
-          break;
-        case Op::add:
-          e = "r[s.a] + r[s.b]", v = "a.v + b.v", sa = "T(1)", sb = "T(1)";
-          break;
-        case Op::sub:
-          e = "r[s.a] - r[s.b]", v = "a.v - b.v", sa = "T(1)", sb = "T(-1)";
-          break;
-        case Op::mul:
-          e = "r[s.a] * r[s.b]", v = "a.v * b.v", sa = "b.v", sb = "a.v";
-          break;
-        case Op::div:
-          e = "r[s.a] / r[s.b]", v = "a.v / b.v", sa = "T(1) / b.v", sb = "-v / b.v";
-          break;
-        case Op::neg:
-          e = "-r[s.a]", v = "-a.v", sa = "T(-1)";
-          break;
-        case Op::powi:
-          e = "pow(r[s.a], s.b)", v = "pow(a.v, s.b)", sa = "T(s.b) * pow(a.v, s.b - 1)";
-          break;
-        case Op::pow:
-          e = "pow(r[s.a], r[s.b])", v = "pow(a.v, b.v)", sa = "b.v * pow(a.v, b.v - T(1))";
-          break;
-        case Op::sqrt:
-          e = "sqrt(r[s.a])", v = "sqrt(a.v)", sa = "T(1) / (T(2) * v)";
-          break;
-        case Op::sin:
-          e = "sin(r[s.a])", v = "sin(a.v)", sa = "cos(a.v)";
-          break;
-        case Op::cos:
-          e = "cos(r[s.a])", v = "cos(a.v)", sa = "-sin(a.v)";
-          break;
-        case Op::tan:
-          e = "tan(r[s.a])", v = "tan(a.v)", sa = "T(1) + v * v";
-          break;
-        case Op::exp:
-          e = "exp(r[s.a])", v = "exp(a.v)", sa = "v";
-          break;
-        case Op::log:
-          e = "log(r[s.a])", v = "log(a.v)", sa = "T(1) / a.v";
-          break;
+        case Op::x: e = "x[s.a]"; break;
+        case Op::p: e = "p[s.a]"; break;
+        case Op::u: e = "u[s.a]"; break;
+        case Op::t: e = "t"; break;
+        case Op::constant: e = "Scalar(c[s.a])"; break;
+        case Op::add: e = "r[s.a] + r[s.b]", v = "a.v + b.v", sa = "T(1)", sb = "T(1)"; break;
+        case Op::sub: e = "r[s.a] - r[s.b]", v = "a.v - b.v", sa = "T(1)", sb = "T(-1)"; break;
+        case Op::mul: e = "r[s.a] * r[s.b]", v = "a.v * b.v", sa = "b.v", sb = "a.v"; break;
+        case Op::div: e = "r[s.a] / r[s.b]", v = "a.v / b.v", sa = "T(1) / b.v", sb = "-v / b.v"; break;
+        case Op::neg: e = "-r[s.a]", v = "-a.v", sa = "T(-1)"; break;
+        case Op::powi: e = "pow(r[s.a], s.b)", v = "pow(a.v, s.b)", sa = "T(s.b) * pow(a.v, s.b - 1)"; break;
+        case Op::pow: e = "pow(r[s.a], r[s.b])", v = "pow(a.v, b.v)", sa = "b.v * pow(a.v, b.v - T(1))"; break;
+        case Op::sqrt: e = "sqrt(r[s.a])", v = "sqrt(a.v)", sa = "T(1) / (T(2) * v)"; break;
+        case Op::sin: e = "sin(r[s.a])", v = "sin(a.v)", sa = "cos(a.v)"; break;
+        case Op::cos: e = "cos(r[s.a])", v = "cos(a.v)", sa = "-sin(a.v)"; break;
+        case Op::tan: e = "tan(r[s.a])", v = "tan(a.v)", sa = "T(1) + v * v"; break;
+        case Op::exp: e = "exp(r[s.a])", v = "exp(a.v)", sa = "v"; break;
+        case Op::log: e = "log(r[s.a])", v = "log(a.v)", sa = "T(1) / a.v"; break;
       }
+      // clang-format on
       cases += fmt::format("      case {}: r[s.r] = {}; break;\n", o, e);
       if (v.empty()) {
         dual += fmt::format("      case {}: r[s.r] = {}; break;\n", o,
