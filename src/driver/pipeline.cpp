@@ -114,7 +114,7 @@ std::string jacobian_line(const KernelSet& ks, const std::string& choice) {
         fmt::format("rhs has {} > {} operations: its tape is differentiated, not a second copy of its code",
                     ks.rhs.ops, kTapeJacobianMinOps));
   return fmt::format("  jacobian: forward-mode AD of rhs{} ({})\n", ks.jacobian_tape ? " on its tape" : "",
-                     fmt::format("{}", fmt::join(why, "; ")));
+                     fmt::join(why, "; "));
 }
 
 std::string singular_json(const MaggiSystem& sys) {

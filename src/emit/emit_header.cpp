@@ -85,9 +85,11 @@ std::string math_usings(const std::string& code) {
 
 class HeaderWriter {
  public:
-  HeaderWriter(const ModelSpec& spec, const MaggiSystem& sys, size_t split_at)
+  // rhs_tape: rhs's tape where the jacobian is AD on it (KernelSet::jacobian_tape), else nullptr
+  HeaderWriter(const ModelSpec& spec, const MaggiSystem& sys, size_t split_at, const tape::Program* rhs_tape)
       : spec_(spec),
         sys_(sys),
+        rhs_tape_(rhs_tape),
         cpp_(namer()),
         split_at_(split_at),
         part_size_(std::min(split_at, kPartSize)) {}
@@ -556,78 +558,54 @@ class HeaderWriter {
                      pr.constants.empty() ? std::string("0") : consts);
     const OutputText reg = [&](size_t i) { return fmt::format("r_[{}]", slots.slot[size_t(pr.outputs[i])]); };
     std::string tail = rhs_tail(ks.rhs, reg);
-    s += "// rhs evaluated on its tape (parameters and inputs as arrays in parameter_names / input_names "
-         "order).\n";
-    s += "template <class Scalar>\n"
-         "void rhs_on_tape(Scalar t, const Scalar* x_, const Scalar* pa_, const Scalar* ua_, Scalar* xdot_) "
-         "{\n";
+    const auto as_array = [](const char* name, const char* strct, const auto& items) {
+      if (items.empty()) return fmt::format("  const Scalar* {} = nullptr;\n", name);
+      std::vector<std::string> v;
+      for (const auto& x : items) v.push_back(fmt::format("{}.{}", strct, x.name));
+      return fmt::format("  const Scalar {}[{}] = {{{}}};\n", name, items.size(), join(v, ", "));
+    };
+    s += "// rhs evaluated on its tape: the same function as rhs.\n"
+         "template <class Scalar>\n"
+         "void rhs_on_tape(Scalar t, const Scalar* x_, [[maybe_unused]] const BasicParameters<Scalar>& p_,\n"
+         "                 [[maybe_unused]] const BasicInputs<Scalar>& u_, Scalar* xdot_) {\n";
+    s += as_array("pa_", "p_", spec_.parameters) + as_array("ua_", "u_", spec_.inputs);
     s += fmt::format("  Scalar r_[{}];\n", std::max(slots.count, 1));
     s +=
         fmt::format("  run_tape(rhs_tape_, {}, rhs_tape_constants_, t, x_, pa_, ua_, r_);\n", pr.code.size());
     s += tail + "}\n}  // namespace detail_\n\n";
-
-    const auto duals = [&](const char* name, const char* strct, const std::vector<std::string>& names) {
-      if (names.empty()) return fmt::format("  const D_* {} = nullptr;\n", name);
-      std::vector<std::string> v;
-      for (const auto& x : names) v.push_back(fmt::format("D_({}.{})", strct, x));
-      return fmt::format("  const D_ {}[{}] = {{{}}};\n", name, names.size(), join(v, ", "));
-    };
-    std::vector<std::string> pn, un;
-    for (const auto& p : spec_.parameters) pn.push_back(p.name);
-    for (const auto& u : spec_.inputs) un.push_back(u.name);
-    const int width = tape_width(ns, slots.count), input_width = std::max(1, std::min(nu, width));
-    const auto dual = [&](int w) {
-      return fmt::format("  using D_ = detail_::Dual<Scalar, {}>;\n", w) + duals("pd_", "p_", pn);
-    };
-    s += function(
-        Kernel{}, "jacobian",
-        fmt::format(
-            "// d(xdot)/dx, row-major (n_state x n_state), by forward-mode automatic differentiation of\n"
-            "// rhs on its tape ({} directions per pass; jacobian_kind says which): exact to rounding, and\n"
-            "// no second copy of rhs's code for the compiler.\n",
-            width),
-        "Scalar* J_",
-        dual(width) + duals("ud_", "u_", un) +
-            fmt::format("  detail_::forward_jacobian<{0}, {1}, {1}>(\n"
-                        "      x_, [&](const D_* xd_, D_* fd_) {{ detail_::rhs_on_tape<D_>(D_(t), xd_, pd_, "
-                        "ud_, fd_); }}, J_);\n",
-                        width, ns));
-    std::string ibody;
-    if (nu > 0) {
-      std::vector<std::string> ua;
-      for (const auto& u : un) ua.push_back("u_." + u);
-      ibody = dual(input_width) + fmt::format(
-                                      "  D_ xd_[{0}];\n"
-                                      "  for (int i = 0; i < {0}; ++i) xd_[i] = D_(x_[i]);\n"
-                                      "  const Scalar ua_[{1}] = {{{2}}};\n"
-                                      "  detail_::forward_jacobian<{3}, {1}, {0}>(\n"
-                                      "      ua_, [&](const D_* ud_, D_* fd_) {{ "
-                                      "detail_::rhs_on_tape<D_>(D_(t), xd_, pd_, ud_, fd_); }}, B_);\n",
-                                      ns, nu, join(ua, ", "), input_width);
-    }
-    s += function(
-        Kernel{}, "input_jacobian",
-        "// d(xdot)/du, row-major (n_state x n_inputs), by forward-mode automatic differentiation of rhs\n"
-        "// on its tape in the inputs (input_jacobian_kind).\n",
-        "[[maybe_unused]] Scalar* B_", ibody);
-    return s;
+    const int width = tape_width(ns, slots.count);
+    return s +
+           ad_jacobian("detail_::rhs_on_tape", width,
+                       fmt::format("// d(xdot)/dx, row-major (n_state x n_state), by forward-mode automatic "
+                                   "differentiation of\n"
+                                   "// rhs on its tape ({} directions per pass; jacobian_kind says which): "
+                                   "exact to rounding, and\n"
+                                   "// no second copy of rhs's code for the compiler.\n",
+                                   width)) +
+           ad_input_jacobian("detail_::rhs_on_tape", std::max(1, std::min(nu, width)),
+                             "// d(xdot)/du, row-major (n_state x n_inputs), by forward-mode automatic "
+                             "differentiation of rhs\n"
+                             "// on its tape in the inputs (input_jacobian_kind).\n");
   }
 
-  // C tangent directions per evaluation of rhs on dual numbers: all of them up to 8 (one pass), else
-  // chunks of 8 (bench/jacobian: wider chunks do not pay on the n-trailers).
-  static int chunk(int directions) { return std::max(1, std::min(directions, kJacobianChunk)); }
-
-  // Directions per pass of the tape jacobian: all of them where `registers` dual numbers of that
-  // width fit in kTapeRegisterDoubles, else the passes that fit, of equal width (at least 8).
-  static int tape_width(int directions, int registers) {
-    const long fit = std::max<long>(kJacobianChunk, kTapeRegisterDoubles / std::max(registers, 1) - 1);
-    const long passes = (directions + fit - 1) / std::max<long>(fit, 1);
-    return std::max(1, int((directions + passes - 1) / std::max<long>(passes, 1)));
+  // jacobian by forward mode through f (rhs, or detail_::rhs_on_tape), `width` directions per
+  // evaluation of f on detail_::Dual.
+  std::string ad_jacobian(const std::string& f, int width, const std::string& doc) const {
+    const int ns = sys_.n + sys_.k;
+    begin(Kernel{});
+    return function(
+        Kernel{}, "jacobian", doc, "Scalar* J_",
+        fmt::format("  using D_ = detail_::Dual<Scalar, {0}>;\n"
+                    "  const BasicParameters<D_> pd_ = cast_parameters<D_>(p_);\n"
+                    "  const BasicInputs<D_> ud_ = cast_inputs<D_>(u_);\n"
+                    "  detail_::forward_jacobian<{0}, {1}, {1}>(\n"
+                    "      x_, [&](const D_* xd_, D_* fd_) {{ {2}<D_>(D_(t), xd_, pd_, ud_, fd_); }}, J_);\n",
+                    width, ns, f));
   }
 
-  // d(xdot)/du by forward-mode AD of rhs in the inputs (they enter f linearly in most models, but
+  // d(xdot)/du by forward mode through f in the inputs (they enter f linearly in most models, but
   // Mbar^{-1} and the null-space solve mix them, so no cheaper closed form is assumed).
-  std::string input_jacobian() const {
+  std::string ad_input_jacobian(const std::string& f, int width, const std::string& doc) const {
     const int ns = sys_.n + sys_.k, r = static_cast<int>(spec_.inputs.size());
     std::string body;
     if (r > 0) {
@@ -640,35 +618,42 @@ class HeaderWriter {
           "  for (int i = 0; i < {1}; ++i) xd_[i] = D_(x_[i]);\n"
           "  const Scalar ua_[{2}] = {{{3}}};\n"
           "  detail_::forward_jacobian<{0}, {2}, {1}>(\n"
-          "      ua_, [&](const D_* ud_, D_* fd_) {{ rhs<D_>(D_(t), xd_, pd_, inputs_from_array<D_>(ud_), fd_); }}, B_);\n",
-          chunk(ns), ns, r, join(ua, ", "));  // the jacobian's Dual type: one instantiation of rhs on it
+          "      ua_, [&](const D_* ud_, D_* fd_) {{ {4}<D_>(D_(t), xd_, pd_, inputs_from_array<D_>(ud_), "
+          "fd_); }}, B_);\n",
+          width, ns, r, join(ua, ", "), f);
     }
-    return function(Kernel{}, "input_jacobian",
-                    "// d(xdot)/du, row-major (n_state x n_inputs), by forward-mode automatic differentiation of rhs\n"
-                    "// in the inputs (input_jacobian_kind).\n",
-                    "[[maybe_unused]] Scalar* B_", body);
+    return function(Kernel{}, "input_jacobian", doc, "[[maybe_unused]] Scalar* B_", body);
+  }
+
+  // C tangent directions per evaluation of rhs on dual numbers: all of them up to 8 (one pass), else
+  // chunks of 8 (bench/jacobian: wider chunks do not pay on the n-trailers).
+  static int chunk(int directions) { return std::max(1, std::min(directions, kJacobianChunk)); }
+
+  // Directions per pass of the tape jacobian: all of them where `registers` dual numbers of that
+  // width fit in kTapeRegisterDoubles, else the passes that fit, of equal width (at least 8).
+  static int tape_width(int directions, int registers) {
+    const long fit = std::max<long>(kJacobianChunk, kTapeRegisterDoubles / std::max(registers, 1) - 1);
+    const long passes = std::max<long>(1, (directions + fit - 1) / fit);
+    return std::max(1, int((directions + passes - 1) / passes));
   }
 
   std::string jacobian(const KernelSet& ks) const {
     const int n = sys_.n, k = sys_.k, ns = n + k;
     if (ks.jacobian_tape) return tape_jacobian(ks);
-    if (!ks.jacobian_symbolic) {
-      begin(Kernel{});
-      std::string tail = fmt::format(
-          "  using D_ = detail_::Dual<Scalar, {0}>;\n"
-          "  const BasicParameters<D_> pd_ = cast_parameters<D_>(p_);\n"
-          "  const BasicInputs<D_> ud_ = cast_inputs<D_>(u_);\n"
-          "  detail_::forward_jacobian<{0}, {1}, {1}>(\n"
-          "      x_, [&](const D_* xd_, D_* fd_) {{ rhs<D_>(D_(t), xd_, pd_, ud_, fd_); }}, J_);\n",
-          chunk(ns), ns);
-      return function(Kernel{}, "jacobian",
-                      fmt::format("// d(xdot)/dx, row-major (n_state x n_state), by forward-mode automatic differentiation of rhs\n"
-                                  "// ({} directions per evaluation on dual numbers; jacobian_kind says which): exact to\n"
-                                  "// rounding, and no code besides rhs itself.\n",
-                                  chunk(ns)),
-                      "Scalar* J_", tail) +
-             input_jacobian();
-    }
+    // input_jacobian on the jacobian's Dual type where that is AD: one instantiation of rhs on it
+    const std::string input_doc =
+        "// d(xdot)/du, row-major (n_state x n_inputs), by forward-mode automatic differentiation of rhs\n"
+        "// in the inputs (input_jacobian_kind).\n";
+    if (!ks.jacobian_symbolic)
+      return ad_jacobian(
+                 "rhs", chunk(ns),
+                 fmt::format("// d(xdot)/dx, row-major (n_state x n_state), by forward-mode automatic "
+                             "differentiation of rhs\n"
+                             "// ({} directions per evaluation on dual numbers; jacobian_kind says which): "
+                             "exact to\n"
+                             "// rounding, and no code besides rhs itself.\n",
+                             chunk(ns))) +
+             ad_input_jacobian("rhs", chunk(ns), input_doc);
     const Kernel& kr = ks.jacobian;
     begin(kr);
     size_t idx = 0;
@@ -693,9 +678,10 @@ class HeaderWriter {
       tail += "  if (spd_) detail_::ldlt_solve(Mbar_, col_);\n  else detail_::poison(col_);\n";
       for (int a = 0; a < k; ++a) tail += fmt::format("  J_[{}] = col_[{}];\n", (n + a) * ns + j, a);
     }
-    return function(kr, "jacobian", "// d(xdot)/dx, row-major (n_state x n_state), symbolic (jacobian_kind says which).\n",
+    return function(kr, "jacobian",
+                    "// d(xdot)/dx, row-major (n_state x n_state), symbolic (jacobian_kind says which).\n",
                     "Scalar* J_", tail) +
-           input_jacobian();
+           ad_input_jacobian("rhs", chunk(ns), input_doc);
   }
 
   std::vector<std::string> state_names() const {
@@ -785,14 +771,12 @@ class HeaderWriter {
 
   const ModelSpec& spec_;
   const MaggiSystem& sys_;
+  const tape::Program* rhs_tape_;
   CppPrinter cpp_;
   size_t split_at_;
   size_t part_size_;  // temporaries per part function of a split kernel
   mutable std::unordered_map<ex, std::string, std::hash<ex>, ex_is_equal> split_names_;
   mutable const Kernel* shared_ = nullptr;  // the base whose part functions the current kernel calls
-
- public:
-  const tape::Program* rhs_tape_ = nullptr;  // rhs's tape, for KernelSet::jacobian_tape
 };
 
 std::string names_or(const std::vector<std::string>& v, const char* none) {
@@ -841,12 +825,9 @@ std::string comment_lines(const std::string& text) {
 
 std::string emit_header(const ModelSpec& spec, const MaggiSystem& sys, const KernelSet& ks, int split_at) {
   const auto ops_or = [](bool built, const Kernel& k) { return built ? std::to_string(k.ops) : std::string("(not emitted)"); };
-  HeaderWriter w(spec, sys, static_cast<size_t>(std::max(split_at, 1)));
-  tape::Program rhs_tape;
-  if (ks.jacobian_tape) {
-    rhs_tape = emit_rhs_program(spec, sys, ks);
-    w.rhs_tape_ = &rhs_tape;
-  }
+  const tape::Program rhs_tape = ks.jacobian_tape ? emit_rhs_program(spec, sys, ks) : tape::Program{};
+  HeaderWriter w(spec, sys, static_cast<size_t>(std::max(split_at, 1)),
+                 ks.jacobian_tape ? &rhs_tape : nullptr);
   std::vector<std::string> singular;
   for (const auto& s : sys.singular) singular.push_back(fmt::format("{}: {}", s.what, s.where()));
   std::map<std::string, std::string> v = {

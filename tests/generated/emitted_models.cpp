@@ -142,7 +142,7 @@ const std::vector<EmittedModel>& null_space_models() {
           NS::jacobian<long double>(t, x, NS::parameters_from_array(p), NS::inputs_from_array(u), J); \
         },                                                                                            \
         [](double t, const double* x, const double* p, const double* u, double* xd) {                 \
-          NS::detail_::rhs_on_tape<double>(t, x, p, u, xd);                                           \
+          NS::detail_::rhs_on_tape<double>(t, x, NS::parameters_from_array(p), NS::inputs_from_array(u), xd);                                           \
         }                                                                                             \
   }
 
